@@ -1,0 +1,36 @@
+#pragma once
+/// Global stiffness assembly: the sparsity pattern is built once from element connectivity, then
+/// element matrices are added into it in parallel.
+#include "core/dof_map.hpp"
+#include "core/progress.hpp"
+#include "core/types.hpp"
+
+namespace peribeam {
+
+/// Assembles K (upper triangle, free equations only) and the lifting of prescribed values.
+class SystemAssembler {
+ public:
+  explicit SystemAssembler(const DofMap& dofs);
+  /// Builds the sparsity pattern from every body's element connectivity (values zero).
+  void build_pattern(bool show_progress = false);
+  /// Fills K from the element matrices; adds −K_fc·u_c (prescribed values) to `rhs` (free size).
+  void fill(Eigen::VectorXd& rhs, bool show_progress = false);
+  /// The assembled matrix: upper triangle, free_count() × free_count().
+  const SparseMatrix& matrix() const { return k_; }
+  /// Moves the matrix out.
+  SparseMatrix take_matrix() { return std::move(k_); }
+  /// Number of elements over all bodies.
+  std::size_t element_count() const { return elem_body_.size(); }
+
+ private:
+  const DofMap& dofs_;
+  // Element connectivity in global node numbers (CSR), cached from the bodies.
+  std::vector<std::size_t> elem_ptr_, elem_nodes_;
+  std::vector<std::pair<const Body*, std::size_t>> elem_body_;
+  SparseMatrix k_;
+};
+
+/// Internal force f_int = K u of one body for body-local dofs u (all dofs, fixed ones included).
+Eigen::VectorXd internal_force(const Body& body, const Eigen::VectorXd& u);
+
+}  // namespace peribeam

@@ -1,0 +1,68 @@
+#pragma once
+/// What a body offers the rest of the program, whichever plugin made it.
+#include <array>
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/registry.hpp"
+#include "core/types.hpp"
+
+namespace peribeam {
+
+/// Axis-aligned box; an unbounded axis spans (−inf, inf). Used to select nodes and particles.
+struct Region {
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<std::array<double, 2>, 3> bounds{{{-inf, inf}, {-inf, inf}, {-inf, inf}}};
+  /// True when x lies in the box grown by tol on every side.
+  bool contains(const Vec3& x, double tol) const {
+    for (int a = 0; a < 3; ++a)
+      if (x[a] < bounds[a][0] - tol || x[a] > bounds[a][1] + tol) return false;
+    return true;
+  }
+};
+
+/// One term of an interpolation: u_c(x) = Σ weight · u[dof] over the terms of component c.
+struct BasisTerm {
+  std::size_t dof;  ///< body-local dof index
+  double weight;
+};
+/// Interpolation of the three displacement components at a point.
+using Basis = std::array<std::vector<BasisTerm>, 3>;
+
+/// Field values at a point.
+struct Sample {
+  Vec3 displacement = Vec3::Zero();
+  std::optional<Vec6> strain;  ///< Voigt, engineering shear
+  std::optional<Vec6> stress;  ///< Voigt [σxx, σyy, σzz, σxy, σxz, σyz]
+};
+
+/// A body: a block of unknowns organised in nodes of three dofs (local dof = 3·node + component),
+/// a stiffness given element by element, and point-wise interpolation for loads, probes, couplings.
+class Body : public SceneObject {
+ public:
+  /// Number of nodes; the body has 3·node_count() dofs.
+  virtual std::size_t node_count() const = 0;
+  std::size_t dof_count() const { return 3 * node_count(); }
+  /// Number of stiffness contributions ("elements"; a PD body may use one per particle family).
+  virtual std::size_t element_count() const = 0;
+  /// Nodes of element e (body-local); its matrix has 3·n rows ordered node-major.
+  virtual void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const = 0;
+  /// Stiffness of element e, 3n × 3n, symmetric. Called concurrently from several threads.
+  virtual void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const = 0;
+  /// True when x lies in the body's material (within tol).
+  virtual bool contains(const Vec3& x, double tol) const = 0;
+  /// Interpolation weights at x; throws InputError when x is outside the body.
+  virtual Basis basis_at(const Vec3& x) const = 0;
+  /// Body-local dofs of the selected components at nodes inside the region.
+  virtual std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const = 0;
+  /// Displacement (and strain / stress where the body defines them) at x for body-local dofs u.
+  virtual Sample sample(const Vec3& x, std::span<const double> u) const = 0;
+  /// Body-specific facts for results.json (element type, expansion, ...).
+  virtual void describe(nlohmann::json& out) const;
+};
+
+}  // namespace peribeam

@@ -1,0 +1,16 @@
+#pragma once
+/// Files written so that a reader never sees half of one, and process statistics.
+#include <filesystem>
+#include <string>
+
+namespace peribeam {
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename.
+/// Throws InputError when the folder is not writable.
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+/// Creates `dir` (and parents) and checks that files can be created in it; InputError otherwise.
+void prepare_output_dir(const std::filesystem::path& dir);
+/// Peak resident set size of this process so far, in MiB.
+double peak_rss_mib();
+
+}  // namespace peribeam

@@ -1,0 +1,77 @@
+#pragma once
+/// One interface for the sparse linear solvers: CHOLMOD (SPD), UMFPACK (general / saddle point), CG.
+#include <memory>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/registry.hpp"
+#include "core/types.hpp"
+
+namespace peribeam {
+
+/// What a solve cost and how good it is.
+struct SolveStats {
+  std::string solver;           ///< "cholmod", "umfpack", "cg"
+  std::size_t unknowns = 0;
+  std::size_t matrix_nnz = 0;   ///< stored nonzeros of the matrix handed in
+  double residual = 0;          ///< ‖A x − b‖ / ‖b‖ (0 when b = 0 and x = 0)
+  double factor_seconds = 0;    ///< analysis + factorization (or preconditioner set-up)
+  double solve_seconds = 0;     ///< triangular solves (or iterations)
+  double factor_nnz = 0;        ///< nonzeros of the factor(s); 0 for CG
+  double factor_mib = 0;        ///< memory of the factor(s) in MiB (CG: preconditioner)
+  long iterations = 0;          ///< CG iterations; 0 for direct solvers
+};
+
+/// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.
+enum class Storage { upper, full };
+
+/// A sparse linear solver. Fails with NumericalError on singular / indefinite matrices and when
+/// the relative residual exceeds tolerance().
+class LinearSolver : public SceneObject {
+ public:
+  /// Solves A x = b. `a` is symmetric stored as its upper triangle (Storage::upper) or general.
+  virtual SolveStats solve(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b,
+                           Eigen::VectorXd& x) = 0;
+  /// True when the method handles symmetric indefinite (saddle-point) systems.
+  virtual bool handles_indefinite() const = 0;
+  /// Largest accepted relative residual.
+  double tolerance() const { return tolerance_; }
+  void set_tolerance(double t) { tolerance_ = t; }
+  /// Name used in results.json.
+  virtual std::string kind() const = 0;
+
+ private:
+  double tolerance_ = 1e-8;
+};
+
+/// CHOLMOD supernodal Cholesky (symmetric positive definite).
+std::unique_ptr<LinearSolver> make_cholmod_solver();
+/// UMFPACK LU (any nonsingular matrix).
+std::unique_ptr<LinearSolver> make_umfpack_solver();
+/// Conjugate gradients with a Jacobi ("jacobi") or incomplete Cholesky ("ichol") preconditioner.
+std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
+                                             long max_iterations);
+
+/// Full symmetric matrix from its upper triangle.
+SparseMatrix symmetric_full(const SparseMatrix& upper);
+/// ‖A x − b‖ / ‖b‖ for the given storage (returns ‖A x‖ when b = 0).
+double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& b);
+
+}  // namespace peribeam
+
+namespace peribeam {
+
+/// A factorization met a zero or negative pivot (or a numerically singular matrix) at `column`
+/// (an equation number; the kernel translates it into body / node / component).
+class SingularMatrixError : public NumericalError {
+ public:
+  SingularMatrixError(const std::string& message, long column) : NumericalError(message), column_(column) {}
+  /// Equation where the factorization broke down, or −1 when unknown.
+  long column() const { return column_; }
+
+ private:
+  long column_;
+};
+
+}  // namespace peribeam

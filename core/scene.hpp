@@ -1,0 +1,54 @@
+#pragma once
+/// A scene file parsed and validated against the registry's schemas; defaults resolved.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+#include "core/registry.hpp"
+
+namespace peribeam {
+
+/// A named point where displacement (and stress where the body offers it) is reported.
+struct Probe {
+  std::string name;
+  std::array<double, 3> point{};  ///< global coordinates
+  std::string body;               ///< "" = the first body that contains the point
+  SourceLocation where;
+};
+
+/// One `--set path.to.key=value` override.
+struct Override {
+  std::string path;   ///< dotted path; list entries by index: loads.0.total_force
+  std::string value;  ///< YAML text of the new value
+};
+
+/// The validated scene. Named kinds (materials, sections, bodies) keep file order.
+struct Scene {
+  std::filesystem::path file;
+  std::string title;
+  std::vector<ParamSet> materials, sections, bodies;  ///< ParamSet::name holds the entry name
+  std::vector<ParamSet> couplings, constraints, loads, outputs;
+  ParamSet solver;
+  std::vector<Probe> probes;
+  std::vector<Override> overrides;
+
+  /// Entries of a kind (solver as a one-element list).
+  std::vector<const ParamSet*> entries(Kind kind) const;
+};
+
+/// Reads, overrides and validates a scene file. Throws InputError "FILE:LINE:COL: message".
+Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides,
+                 const Registry& registry);
+/// The same from text; `file` only names it in messages (tests, stdin).
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
+                  const Registry& registry);
+/// Parses "path=value" (as given to --set). Throws InputError when there is no '='.
+Override parse_override(const std::string& arg);
+/// The scene with every default filled in, as YAML that load_scene accepts again.
+std::string resolved_yaml(const Scene& scene);
+
+}  // namespace peribeam

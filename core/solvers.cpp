@@ -1,0 +1,279 @@
+// CHOLMOD, UMFPACK and CG behind LinearSolver. SuiteSparse is called directly (not through Eigen's
+// wrappers) because we need its statistics: factor size, memory, the failing pivot, rcond.
+#include <cholmod.h>
+#include <umfpack.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/linear_solver.hpp"
+
+namespace peribeam {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string sci(double v) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::scientific << v;
+  return o.str();
+}
+
+void check_residual(const LinearSolver& s, SolveStats& st) {
+  if (!(st.residual <= s.tolerance()))
+    throw NumericalError(st.solver + ": relative residual " + sci(st.residual) + " exceeds the tolerance " +
+                         sci(s.tolerance()) + " (ill-conditioned or singular system)");
+}
+
+/// Views an Eigen column-compressed matrix as a cholmod_sparse (no copy).
+cholmod_sparse view(const SparseMatrix& a, int stype) {
+  cholmod_sparse m{};
+  m.nrow = a.rows();
+  m.ncol = a.cols();
+  m.nzmax = a.nonZeros();
+  m.p = const_cast<SparseIndex*>(a.outerIndexPtr());
+  m.i = const_cast<SparseIndex*>(a.innerIndexPtr());
+  m.x = const_cast<double*>(a.valuePtr());
+  m.stype = stype;
+  m.itype = CHOLMOD_LONG;
+  m.xtype = CHOLMOD_REAL;
+  m.dtype = CHOLMOD_DOUBLE;
+  m.sorted = 1;
+  m.packed = 1;
+  return m;
+}
+
+class CholmodSolver : public LinearSolver {
+ public:
+  bool handles_indefinite() const override { return false; }
+  std::string kind() const override { return "cholmod"; }
+
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
+                   Eigen::VectorXd& x) override {
+    SolveStats st;
+    st.solver = kind();
+    st.unknowns = a_in.rows();
+    st.matrix_nnz = a_in.nonZeros();
+    if (a_in.rows() == 0) {
+      x.resize(0);
+      return st;
+    }
+    SparseMatrix a = a_in;
+    a.makeCompressed();
+    cholmod_common c;
+    cholmod_l_start(&c);
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.print = 0;
+    c.error_handler = nullptr;
+    struct Finish {
+      cholmod_common* c;
+      cholmod_factor* l = nullptr;
+      ~Finish() {
+        if (l) cholmod_l_free_factor(&l, c);
+        cholmod_l_finish(c);
+      }
+    } guard{&c};
+    // Upper storage: stype = 1; full symmetric: stype = 1 reads its upper part only.
+    (void)storage;
+    cholmod_sparse m = view(a, 1);
+    auto t0 = Clock::now();
+    guard.l = cholmod_l_analyze(&m, &c);
+    if (!guard.l || c.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
+    cholmod_l_factorize(&m, guard.l, &c);
+    st.factor_seconds = seconds_since(t0);
+    if (c.status == CHOLMOD_NOT_POSDEF) {
+      long col = static_cast<long>(guard.l->minor);
+      long orig = guard.l->Perm && col < static_cast<long>(guard.l->n) ? static_cast<SparseIndex*>(guard.l->Perm)[col] : -1;
+      throw SingularMatrixError("cholmod: the matrix is not positive definite (zero or negative pivot at equation " +
+                                    std::to_string(orig) + ")",
+                                orig);
+    }
+    if (c.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c.status) + ")");
+    double rcond = cholmod_l_rcond(guard.l, &c);
+    if (!(rcond > singular_rcond_))
+      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) + ")", -1);
+    st.factor_nnz = c.lnz;
+    st.factor_mib = static_cast<double>(c.memory_usage) / (1024.0 * 1024.0);
+
+    auto t1 = Clock::now();
+    cholmod_dense bd{};
+    bd.nrow = b.size();
+    bd.ncol = 1;
+    bd.nzmax = b.size();
+    bd.d = b.size();
+    bd.x = const_cast<double*>(b.data());
+    bd.xtype = CHOLMOD_REAL;
+    bd.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, guard.l, &bd, &c);
+    if (!xd) throw NumericalError("cholmod: solve failed");
+    x = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), b.size());
+    cholmod_l_free_dense(&xd, &c);
+    st.solve_seconds = seconds_since(t1);
+    st.residual = relative_residual(a, Storage::upper, x, b);
+    if (storage == Storage::full) st.residual = relative_residual(a, Storage::full, x, b);
+    check_residual(*this, st);
+    return st;
+  }
+
+  double singular_rcond_ = 1e-15;
+};
+
+class UmfpackSolver : public LinearSolver {
+ public:
+  bool handles_indefinite() const override { return true; }
+  std::string kind() const override { return "umfpack"; }
+
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
+                   Eigen::VectorXd& x) override {
+    SolveStats st;
+    st.solver = kind();
+    st.unknowns = a_in.rows();
+    st.matrix_nnz = a_in.nonZeros();
+    if (a_in.rows() == 0) {
+      x.resize(0);
+      return st;
+    }
+    SparseMatrix a = storage == Storage::upper ? symmetric_full(a_in) : a_in;
+    a.makeCompressed();
+    const SuiteSparse_long n = a.rows();
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_dl_defaults(control);
+    void* symbolic = nullptr;
+    void* numeric = nullptr;
+    struct Free {
+      void** s;
+      void** n;
+      ~Free() {
+        if (*s) umfpack_dl_free_symbolic(s);
+        if (*n) umfpack_dl_free_numeric(n);
+      }
+    } guard{&symbolic, &numeric};
+    const SuiteSparse_long* ap = a.outerIndexPtr();
+    const SuiteSparse_long* ai = a.innerIndexPtr();
+    const double* ax = a.valuePtr();
+    auto t0 = Clock::now();
+    int status = umfpack_dl_symbolic(n, n, ap, ai, ax, &symbolic, control, info);
+    if (status != UMFPACK_OK) throw NumericalError("umfpack: symbolic analysis failed (status " + std::to_string(status) + ")");
+    status = umfpack_dl_numeric(ap, ai, ax, symbolic, &numeric, control, info);
+    st.factor_seconds = seconds_since(t0);
+    if (status == UMFPACK_WARNING_singular_matrix)
+      throw SingularMatrixError("umfpack: the matrix is singular (a zero pivot)", -1);
+    if (status != UMFPACK_OK) throw NumericalError("umfpack: factorization failed (status " + std::to_string(status) + ")");
+    const double rcond = info[UMFPACK_RCOND];
+    if (!(rcond > singular_rcond_))
+      throw SingularMatrixError("umfpack: the matrix is numerically singular (rcond estimate " + sci(rcond) + ")", -1);
+    st.factor_nnz = info[UMFPACK_LNZ] + info[UMFPACK_UNZ];
+    st.factor_mib = info[UMFPACK_NUMERIC_SIZE] * info[UMFPACK_SIZE_OF_UNIT] / (1024.0 * 1024.0);
+    auto t1 = Clock::now();
+    x.resize(n);
+    status = umfpack_dl_solve(UMFPACK_A, ap, ai, ax, x.data(), b.data(), numeric, control, info);
+    if (status != UMFPACK_OK) throw NumericalError("umfpack: solve failed (status " + std::to_string(status) + ")");
+    st.solve_seconds = seconds_since(t1);
+    st.residual = relative_residual(a, Storage::full, x, b);
+    check_residual(*this, st);
+    return st;
+  }
+
+  double singular_rcond_ = 1e-15;
+};
+
+class CgSolver : public LinearSolver {
+ public:
+  CgSolver(std::string preconditioner, double rel_tol, long max_iter)
+      : preconditioner_(std::move(preconditioner)), rel_tol_(rel_tol), max_iter_(max_iter) {
+    // The residual check must accept what the iteration was asked to reach.
+    set_tolerance(std::max(tolerance(), 10 * rel_tol_));
+  }
+  bool handles_indefinite() const override { return false; }
+  std::string kind() const override { return "cg"; }
+
+  template <class Cg>
+  void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {
+    cg.setTolerance(rel_tol_);
+    cg.setMaxIterations(max_iter_ > 0 ? max_iter_ : 10 * a.rows());
+    auto t0 = Clock::now();
+    cg.compute(a);
+    st.factor_seconds = seconds_since(t0);
+    if (cg.info() != Eigen::Success)
+      throw NumericalError("cg: the preconditioner could not be built (indefinite or singular matrix?)");
+    auto t1 = Clock::now();
+    x = cg.solve(b);
+    st.solve_seconds = seconds_since(t1);
+    st.iterations = cg.iterations();
+    if (cg.info() != Eigen::Success || !x.allFinite())
+      throw NumericalError("cg: no convergence to " + sci(rel_tol_) + " in " + std::to_string(cg.iterations()) +
+                           " iterations (estimated error " + sci(cg.error()) +
+                           "); the matrix may be singular (missing constraint?) or badly conditioned");
+  }
+
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
+                   Eigen::VectorXd& x) override {
+    SolveStats st;
+    st.solver = kind();
+    st.unknowns = a_in.rows();
+    st.matrix_nnz = a_in.nonZeros();
+    if (a_in.rows() == 0) {
+      x.resize(0);
+      return st;
+    }
+    // Eigen's CG reads one triangle; hand it the upper one.
+    SparseMatrix upper_copy;
+    const SparseMatrix* a = &a_in;
+    if (storage == Storage::full) {
+      upper_copy = a_in.triangularView<Eigen::Upper>();
+      a = &upper_copy;
+    }
+    if (a->diagonal().minCoeff() <= 0)
+      throw NumericalError("cg: the matrix has a zero or negative diagonal entry (unconstrained dof?)");
+    if (preconditioner_ == "ichol") {
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<SparseIndex>>> cg;
+      run(cg, *a, b, x, st);
+      st.factor_mib = static_cast<double>(a->nonZeros()) * 16 / (1024.0 * 1024.0);
+    } else {
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
+      run(cg, *a, b, x, st);
+      st.factor_mib = static_cast<double>(a->rows()) * 8 / (1024.0 * 1024.0);
+    }
+    st.residual = relative_residual(*a, Storage::upper, x, b);
+    check_residual(*this, st);
+    return st;
+  }
+
+ private:
+  std::string preconditioner_;
+  double rel_tol_;
+  long max_iter_;
+};
+
+}  // namespace
+
+SparseMatrix symmetric_full(const SparseMatrix& upper) {
+  SparseMatrix full = upper.selfadjointView<Eigen::Upper>();
+  full.makeCompressed();
+  return full;
+}
+
+double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& b) {
+  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
+                                                : Eigen::VectorXd(a * x);
+  r -= b;
+  const double nb = b.norm();
+  return nb > 0 ? r.norm() / nb : r.norm();
+}
+
+std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+std::unique_ptr<LinearSolver> make_umfpack_solver() { return std::make_unique<UmfpackSolver>(); }
+std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
+                                             long max_iterations) {
+  return std::make_unique<CgSolver>(preconditioner, rel_tolerance, max_iterations);
+}
+
+}  // namespace peribeam

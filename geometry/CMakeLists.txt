@@ -1,0 +1,1 @@
+# Cross-sections (gmsh) and particle grids (CGAL) arrive with the beam and PD plugins.

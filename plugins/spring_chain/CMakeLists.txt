@@ -1,0 +1,2 @@
+add_library(peribeam_spring_chain STATIC spring_chain.cpp)
+target_link_libraries(peribeam_spring_chain PUBLIC peribeam_core)

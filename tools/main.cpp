@@ -1,0 +1,174 @@
+// The `peribeam` command: run, check, plugins, describe, version.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/kernel.hpp"
+#include "plugins/builtin.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(peribeam — refined CUF beams with embedded peridynamic subdomains
+
+usage:
+  peribeam run SCENE [-o DIR] [--set PATH=VALUE]... [-q|-v] [--no-progress]
+  peribeam check SCENE [--set PATH=VALUE]...
+  peribeam plugins
+  peribeam describe TYPE
+  peribeam version
+  peribeam --help
+
+commands:
+  run       solve a scene; writes DIR/results.json, DIR/scene.resolved.yaml and the scene's outputs
+            (DIR defaults to results/<scene name>)
+  check     parse and validate a scene without solving it
+  plugins   list every registered type by kind
+  describe  print the parameters of a type (defaults, units, ranges, docs)
+  version   print the version
+
+options:
+  -o, --output DIR     output folder (created if missing)
+  --set PATH=VALUE     override a scene value, e.g. --set bodies.beam.axis.elements=20
+                       (list entries by index: --set loads.0.force=[0,0,-1])
+  -q, --quiet          print errors only
+  -v, --verbose        print every stage
+  --no-progress        no progress lines even on a terminal
+
+exit codes: 0 success, 1 numerical failure, 2 bad input or usage
+)";
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;
+  std::vector<peribeam::Override> overrides;
+  std::string out_dir;
+  int verbosity = 1;
+  bool progress = true;
+};
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    std::string s = argv[i];
+    auto need_value = [&](const std::string& opt) -> std::string {
+      if (i + 1 >= argc) throw peribeam::InputError("option " + opt + " needs a value");
+      return argv[++i];
+    };
+    if (s == "-h" || s == "--help") a.command = "help";
+    else if (s == "--version") a.command = "version";
+    else if (s == "-q" || s == "--quiet") a.verbosity = 0;
+    else if (s == "-v" || s == "--verbose") a.verbosity = 2;
+    else if (s == "--no-progress") a.progress = false;
+    else if (s == "-o" || s == "--output") a.out_dir = need_value(s);
+    else if (s.rfind("--output=", 0) == 0) a.out_dir = s.substr(9);
+    else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
+    else if (s.rfind("--set=", 0) == 0) a.overrides.push_back(peribeam::parse_override(s.substr(6)));
+    else if (!s.empty() && s[0] == '-') throw peribeam::InputError("unknown option '" + s + "' (see peribeam --help)");
+    else if (a.command.empty()) a.command = s;
+    else a.positional.push_back(s);
+  }
+  return a;
+}
+
+int list_plugins(const peribeam::Registry& reg) {
+  for (peribeam::Kind k : peribeam::all_kinds) {
+    std::printf("%s:\n", peribeam::to_string(k));
+    bool any = false;
+    for (const auto* t : reg.all())
+      if (t->kind == k) {
+        std::printf("  %-20s %s  [%s]\n", t->name.c_str(), t->summary.c_str(), t->plugin.c_str());
+        any = true;
+      }
+    if (!any) std::printf("  (none yet)\n");
+  }
+  return 0;
+}
+
+int describe_type(const peribeam::Registry& reg, const std::string& name) {
+  auto found = reg.find_any(name);
+  if (found.empty()) {
+    std::vector<std::string> all;
+    for (const auto* t : reg.all()) all.push_back(t->name);
+    std::string near = peribeam::nearest(name, all);
+    throw peribeam::InputError("no type named '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                               " ('peribeam plugins' lists every type)");
+  }
+  for (std::size_t k = 0; k < found.size(); ++k) std::printf("%s%s", k ? "\n" : "", peribeam::describe(*found[k]).c_str());
+  return 0;
+}
+
+int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
+  if (a.positional.size() != 1)
+    throw peribeam::InputError(std::string("usage: peribeam ") + (check_only ? "check" : "run") + " SCENE");
+  const std::filesystem::path file = a.positional[0];
+  auto t0 = std::chrono::steady_clock::now();
+  auto scene = kernel.load(file, a.overrides);
+  const double parse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (check_only) {
+    if (a.verbosity > 0)
+      std::printf("%s: ok (%zu materials, %zu sections, %zu bodies, %zu couplings, %zu constraints, %zu loads, %zu probes, %zu outputs)\n",
+                  file.string().c_str(), scene->materials.size(), scene->sections.size(), scene->bodies.size(),
+                  scene->couplings.size(), scene->constraints.size(), scene->loads.size(), scene->probes.size(),
+                  scene->outputs.size());
+    return 0;
+  }
+  peribeam::RunOptions opts;
+  opts.out_dir = a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
+  opts.verbosity = a.verbosity;
+  opts.show_progress = a.progress;
+  auto result = kernel.run(scene, opts, parse_s);
+  if (a.verbosity > 0) {
+    const auto& r = result.results;
+    std::printf("%s: %zu dofs (%zu free), solved by %s in %.3f s, residual %.2e, total %.3f s\n",
+                file.string().c_str(), static_cast<std::size_t>(r["dofs"]["total"]),
+                static_cast<std::size_t>(r["dofs"]["free"]), std::string(r["solver"]["name"]).c_str(),
+                static_cast<double>(r["stages_seconds"]["solve"]), static_cast<double>(r["solver"]["residual"]),
+                static_cast<double>(r["stages_seconds"]["total"]));
+    for (const auto& [name, p] : r["probes"].items()) {
+      const auto& d = p["displacement"];
+      std::printf("  probe %-8s u = [% .6e, % .6e, % .6e]\n", name.c_str(), static_cast<double>(d[0]),
+                  static_cast<double>(d[1]), static_cast<double>(d[2]));
+    }
+    std::printf("results in %s\n", (opts.out_dir / "results.json").string().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    Args a = parse_args(argc, argv);
+    if (a.command.empty() || a.command == "help") {
+      std::fputs(kUsage, a.command.empty() ? stderr : stdout);
+      return a.command.empty() ? 2 : 0;
+    }
+    if (a.command == "version") {
+      std::printf("peribeam %s\n", peribeam::version());
+      return 0;
+    }
+    peribeam::Kernel kernel;
+    peribeam::register_builtin_plugins(kernel.registry());
+    if (a.command == "plugins") return list_plugins(kernel.registry());
+    if (a.command == "describe") {
+      if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam describe TYPE");
+      return describe_type(kernel.registry(), a.positional[0]);
+    }
+    if (a.command == "run") return run(a, kernel, false);
+    if (a.command == "check") return run(a, kernel, true);
+    throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
+  } catch (const peribeam::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const peribeam::NumericalError& e) {
+    std::fprintf(stderr, "numerical failure: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 3;
+  }
+}
