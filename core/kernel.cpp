@@ -190,6 +190,21 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
     mpc_count.push_back(rows.size());
     mpcs.insert(mpcs.end(), rows.begin(), rows.end());
   }
+  // A body that nothing holds moves rigidly: say so before a factorization fails on it.
+  for (const auto& b : run.bodies) {
+    bool held = false;
+    const std::size_t off = dofs.offset(*b);
+    for (std::size_t d = 0; d < b->dof_count() && !held; ++d) held = dofs.equation(off + d) < 0;
+    for (const auto& m : mpcs) {
+      if (held) break;
+      held = m.slave.body == b.get();
+      for (const auto& [ref, w] : m.masters) held = held || ref.body == b.get();
+    }
+    if (!held && b->dof_count() > 0)
+      throw NumericalError("body '" + b->name() +
+                           "' is neither constrained nor coupled to another body: its rigid-body motions make the "
+                           "system singular (add a clamp or fix constraint)");
+  }
   SystemAssembler assembler(dofs);
   const double t_pattern = now_seconds();
   assembler.build_pattern(progress);

@@ -71,7 +71,7 @@ struct Validator {
 
   SourceLocation at(const YAML::Node& n) const {
     for (const auto& [node, text] : override_nodes)
-      if (node.is(n)) return {"--set " + text, 1, n.Mark().column + 1};
+      if (node.is(n)) return {"--set " + text, 1, std::max(0, n.Mark().column) + 1};
     const YAML::Mark m = n.Mark();
     if (m.line < 0) return {file, 0, 0};
     return {file, m.line + 1, m.column + 1};
@@ -447,6 +447,14 @@ YAML::Node apply_override(YAML::Node root, const Override& o) {
   return parent[last];
 }
 
+/// The key node of `key` in map `parent` (to locate keys created by an override).
+YAML::Node key_node(const YAML::Node& parent, const std::string& key) {
+  if (parent.IsMap())
+    for (auto it = parent.begin(); it != parent.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->first;
+  return YAML::Node();
+}
+
 void collect_nodes(const YAML::Node& n, const std::string& text,
                    std::vector<std::pair<YAML::Node, std::string>>& out) {
   out.emplace_back(n, text);
@@ -466,7 +474,20 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
   if (!root.IsMap()) v.fail(root, "a scene must be a map of sections (bodies:, loads:, ...)");
   for (const auto& o : overrides) {
     YAML::Node n = apply_override(root, o);
-    collect_nodes(n, o.path + "=" + o.value, v.override_nodes);
+    const std::string text = o.path + "=" + o.value;
+    collect_nodes(n, text, v.override_nodes);
+    // Keys the override created (absent from the file) are located at the override too.
+    std::vector<std::string> parts;
+    std::stringstream ss(o.path);
+    for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+    YAML::Node cur = root;
+    for (const auto& part : parts) {
+      if (!cur.IsMap()) break;
+      YAML::Node k = key_node(cur, part);
+      if (k.IsDefined() && k.Mark().line < 0) v.override_nodes.emplace_back(k, text);
+      YAML::Node next = cur[part];
+      cur.reset(next);
+    }
   }
 
   Scene scene;

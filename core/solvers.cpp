@@ -6,6 +6,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/linear_solver.hpp"
@@ -97,8 +98,24 @@ class CholmodSolver : public LinearSolver {
     }
     if (c.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c.status) + ")");
     double rcond = cholmod_l_rcond(guard.l, &c);
-    if (!(rcond > singular_rcond_))
-      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) + ")", -1);
+    if (!(rcond > singular_rcond_)) {
+      // Locate the smallest pivot: it sits on (one of) the dofs that nothing holds.
+      long where = -1;
+      if (cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, guard.l, &c)) {
+        const auto* lp = static_cast<const SuiteSparse_long*>(guard.l->p);
+        const auto* lx = static_cast<const double*>(guard.l->x);
+        const auto* perm = static_cast<const SuiteSparse_long*>(guard.l->Perm);
+        double smallest = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < guard.l->n; ++j)
+          if (std::abs(lx[lp[j]]) < smallest) {
+            smallest = std::abs(lx[lp[j]]);
+            where = perm ? static_cast<long>(perm[j]) : static_cast<long>(j);
+          }
+      }
+      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) +
+                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) + ")",
+                                where);
+    }
     st.factor_nnz = c.lnz;
     st.factor_mib = static_cast<double>(c.memory_usage) / (1024.0 * 1024.0);
 

@@ -1,3 +1,3 @@
-add_executable(unit_core core/test_params.cpp)
-target_link_libraries(unit_core PRIVATE peribeam_plugins peribeam_core GTest::gtest_main)
-gtest_discover_tests(unit_core PROPERTIES LABELS unit)
+peribeam_test(unit_core unit
+  core/test_params.cpp core/test_scene.cpp core/test_solvers.cpp core/test_assembly.cpp core/test_registry.cpp
+  core/test_cli.cpp)

@@ -1,0 +1,65 @@
+#include "tests/support/test_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "plugins/builtin.hpp"
+
+namespace peribeam::test {
+
+Kernel make_kernel() {
+  Kernel k;
+  register_builtin_plugins(k.registry());
+  return k;
+}
+
+std::filesystem::path temp_dir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  auto dir = std::filesystem::temp_directory_path() /
+             ("peribeam_test_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::filesystem::path write_text(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+CommandResult run_peribeam(const std::string& args) {
+#ifndef PERIBEAM_BINARY
+#error "PERIBEAM_BINARY must be defined by the build"
+#endif
+  auto dir = temp_dir("cmd");
+  const std::string cmd = std::string("'") + PERIBEAM_BINARY + "' " + args + " > '" + (dir / "out").string() +
+                          "' 2> '" + (dir / "err").string() + "' < /dev/null";
+  int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "out");
+  r.err = slurp(dir / "err");
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+std::filesystem::path source_path(const std::string& relative) {
+  return std::filesystem::path(PERIBEAM_SOURCE_DIR) / relative;
+}
+
+}  // namespace peribeam::test

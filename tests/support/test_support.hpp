@@ -1,0 +1,26 @@
+#pragma once
+/// Helpers shared by the test suites.
+#include <filesystem>
+#include <string>
+
+#include "core/kernel.hpp"
+
+namespace peribeam::test {
+
+/// A kernel with every built-in plugin registered.
+Kernel make_kernel();
+/// A fresh empty folder under the system temp dir, unique per call.
+std::filesystem::path temp_dir(const std::string& tag);
+/// Writes text to a file (creating parent folders) and returns its path.
+std::filesystem::path write_text(const std::filesystem::path& path, const std::string& text);
+/// Result of running the peribeam binary.
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+/// Runs the built `peribeam` binary with arguments (shell-quoted by the caller), capturing output.
+CommandResult run_peribeam(const std::string& args);
+/// Path of a file in the source tree.
+std::filesystem::path source_path(const std::string& relative);
+
+}  // namespace peribeam::test

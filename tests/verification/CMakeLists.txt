@@ -1,0 +1,1 @@
+# verification suites arrive with the physics plugins
