@@ -1,7 +1,13 @@
-add_subdirectory(common)
-add_subdirectory(spring_chain)
+# Every plugin is a folder with its own CMakeLists.txt and library target, registered by one line
+# in builtin.cpp. Listed here in dependency-free order.
+set(PERIBEAM_PLUGIN_DIRS common spring_chain sections cuf_beam osb_pd lm_coupler)
+set(PERIBEAM_PLUGIN_TARGETS)
+foreach(dir ${PERIBEAM_PLUGIN_DIRS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+    list(APPEND PERIBEAM_PLUGIN_TARGETS peribeam_${dir})
+  endif()
+endforeach()
 
-# The list of built-in plugins: adding one is a folder above and a line in builtin.cpp.
 add_library(peribeam_plugins STATIC builtin.cpp)
-target_link_libraries(peribeam_plugins PUBLIC peribeam_core
-  PRIVATE peribeam_common peribeam_spring_chain)
+target_link_libraries(peribeam_plugins PUBLIC peribeam_core PRIVATE ${PERIBEAM_PLUGIN_TARGETS})
