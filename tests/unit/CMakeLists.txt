@@ -4,3 +4,5 @@ peribeam_test(unit_core unit
   core/test_cli.cpp)
 peribeam_test(unit_geometry unit geometry/test_quadrature.cpp)
 target_link_libraries(unit_geometry PRIVATE peribeam_geometry)
+peribeam_test(unit_tools unit tools/test_vtu.cpp)
+target_link_libraries(unit_tools PRIVATE peribeam_vtk)
