@@ -52,7 +52,8 @@ class Constraint : public SceneObject {
 class Coupling : public SceneObject {
  public:
   virtual std::vector<MultiPointConstraint> constraints() const = 0;
-  /// Coupling-specific facts for results.json; lambda holds one multiplier per constraint.
+  /// Coupling-specific facts for results.json; lambda holds one multiplier per constraint, with the
+  /// sign of K u + Bᵀλ = f: constraint k acts on its slave dof with the force −λ_k.
   virtual void describe(nlohmann::json& out, const std::vector<double>& lambda) const;
 };
 

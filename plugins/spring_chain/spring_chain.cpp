@@ -103,7 +103,8 @@ class NodeTie : public Coupling {
   }
   std::vector<MultiPointConstraint> constraints() const override { return rows_; }
   void describe(nlohmann::json& out, const std::vector<double>& lambda) const override {
-    if (lambda.size() == 3) out["force_on_slave"] = lambda;
+    // K u + Bᵀλ = f: the constraint acts on the slave dof with the force −λ.
+    if (lambda.size() == 3) out["force_on_slave"] = {-lambda[0], -lambda[1], -lambda[2]};
   }
 
  private:
