@@ -1,6 +1,10 @@
 #include "geometry/section_mesh.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 
 #include "geometry/quadrature.hpp"
 
@@ -45,6 +49,64 @@ SectionProperties compute_properties(const SectionMesh& mesh) {
   p.ixx = szz - p.area * p.centroid[1] * p.centroid[1];
   p.ixz = sxz - p.area * p.centroid[0] * p.centroid[1];
   return p;
+}
+
+Eigen::Vector2d cell_point(const SectionMesh& mesh, int cell, double xi, double eta) {
+  Eigen::VectorXd n, dxi, deta;
+  quad_shape(mesh.order, xi, eta, n, dxi, deta);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  const auto& c = mesh.cells[cell];
+  for (std::size_t k = 0; k < c.size(); ++k) x += n[k] * mesh.nodes[c[k]];
+  return x;
+}
+
+CellPoint locate(const SectionMesh& mesh, const Eigen::Vector2d& p, double tol, const std::vector<int>& cells) {
+  const std::size_t count = cells.empty() ? mesh.cells.size() : cells.size();
+  Eigen::VectorXd n, dxi, deta;
+  CellPoint best;
+  double best_excess = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < count; ++k) {
+    const int c = cells.empty() ? static_cast<int>(k) : cells[k];
+    const auto& ids = mesh.cells[c];
+    Eigen::Vector2d lo = mesh.nodes[ids[0]], hi = lo;
+    for (int id : ids) {
+      lo = lo.cwiseMin(mesh.nodes[id]);
+      hi = hi.cwiseMax(mesh.nodes[id]);
+    }
+    // Curved cells may bulge past their nodes' box: grow it by a fraction of its size.
+    const Eigen::Vector2d grow = Eigen::Vector2d::Constant(tol) + 0.1 * (hi - lo) * (mesh.order > 1 ? 1.0 : 0.0);
+    if ((p.array() < (lo - grow).array()).any() || (p.array() > (hi + grow).array()).any()) continue;
+    // Newton on x(ξ, η) = p from the cell centre.
+    double xi = 0, eta = 0;
+    for (int it = 0; it < 30; ++it) {
+      quad_shape(mesh.order, xi, eta, n, dxi, deta);
+      Eigen::Vector2d x = Eigen::Vector2d::Zero(), tx = Eigen::Vector2d::Zero(), te = Eigen::Vector2d::Zero();
+      for (std::size_t m = 0; m < ids.size(); ++m) {
+        x += n[m] * mesh.nodes[ids[m]];
+        tx += dxi[m] * mesh.nodes[ids[m]];
+        te += deta[m] * mesh.nodes[ids[m]];
+      }
+      Eigen::Matrix2d j;
+      j << tx, te;
+      const Eigen::Vector2d r = p - x;
+      const Eigen::Vector2d d = j.inverse() * r;
+      xi += d[0];
+      eta += d[1];
+      xi = std::clamp(xi, -2.0, 2.0);
+      eta = std::clamp(eta, -2.0, 2.0);
+      if (d.norm() < 1e-14) break;
+    }
+    // Accept points inside the reference square, or outside by less than tol in physical length.
+    const double ex = std::max({std::abs(xi) - 1, std::abs(eta) - 1, 0.0});
+    if (ex == 0) return {c, xi, eta};
+    const Eigen::Vector2d cx = std::clamp(xi, -1.0, 1.0) * Eigen::Vector2d(1, 0) + std::clamp(eta, -1.0, 1.0) * Eigen::Vector2d(0, 1);
+    const double dist = (cell_point(mesh, c, cx[0], cx[1]) - p).norm();
+    if (dist <= tol && dist < best_excess) {
+      best_excess = dist;
+      best = {c, std::clamp(xi, -1.0, 1.0), std::clamp(eta, -1.0, 1.0)};
+    }
+  }
+  return best;
 }
 
 }  // namespace peribeam

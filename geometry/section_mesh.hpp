@@ -47,4 +47,16 @@ class MeshedSection : public Section {
 /// Properties integrated on the mesh (Gauss quadrature exact for the cells' geometry).
 SectionProperties compute_properties(const SectionMesh& mesh);
 
+/// A point of the section in cell coordinates.
+struct CellPoint {
+  int cell = -1;     ///< −1 when the point is outside every searched cell
+  double xi = 0, eta = 0;  ///< reference coordinates in [−1, 1]²
+};
+/// Finds the cell containing p = (x, z) among `cells` (all cells when empty), by bounding boxes
+/// and Newton inversion of the isoparametric map; points within tol (length) of a cell count.
+CellPoint locate(const SectionMesh& mesh, const Eigen::Vector2d& p, double tol,
+                 const std::vector<int>& cells = {});
+/// Position (x, z) of reference point (ξ, η) of a cell.
+Eigen::Vector2d cell_point(const SectionMesh& mesh, int cell, double xi, double eta);
+
 }  // namespace peribeam
