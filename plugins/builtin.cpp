@@ -1,16 +1,33 @@
 #include "plugins/builtin.hpp"
 
 #include "plugins/common/common.hpp"
+#include "plugins/cuf_beam/cuf_beam.hpp"
+#include "plugins/sections/sections.hpp"
 #include "plugins/spring_chain/spring_chain.hpp"
+#include "plugins/osb_pd/osb_pd.hpp"
 
 namespace peribeam {
 
+namespace {
+struct BuiltinPlugin {
+  const char* name;
+  void (*register_plugin)(Registry&);
+};
+// The built-in plugins: one line each (plus its #include above).
+constexpr BuiltinPlugin kBuiltins[] = {
+    {"common", common::register_plugin},
+    {"spring_chain", spring_chain::register_plugin},
+    {"sections", sections::register_plugin},
+    {"cuf_beam", cuf::register_plugin},
+    {"osb_pd", osb_pd::register_plugin},
+};
+}  // namespace
+
 void register_builtin_plugins(Registry& registry) {
-  // One line per plugin.
-  registry.set_current_plugin("common");
-  common::register_plugin(registry);
-  registry.set_current_plugin("spring_chain");
-  spring_chain::register_plugin(registry);
+  for (const auto& p : kBuiltins) {
+    registry.set_current_plugin(p.name);
+    p.register_plugin(registry);
+  }
   registry.set_current_plugin("");
 }
 

@@ -1,0 +1,2 @@
+add_library(peribeam_cuf_beam STATIC cuf_kernels.cpp cuf_beam.cpp)
+target_link_libraries(peribeam_cuf_beam PUBLIC peribeam_core peribeam_geometry)

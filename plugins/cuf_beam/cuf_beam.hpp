@@ -1,0 +1,102 @@
+#pragma once
+/// Plugin "cuf_beam": refined 1D beams of the Carrera Unified Formulation along y, with Taylor (TE)
+/// or Lagrange (LE) cross-section expansions and B2/B3/B4 elements (DESIGN.md §5.1).
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/body.hpp"
+#include "core/material.hpp"
+#include "core/registry.hpp"
+#include "geometry/section_mesh.hpp"
+#include "plugins/cuf_beam/cuf_kernels.hpp"
+
+namespace peribeam::cuf {
+
+/// Cross-section expansion kind.
+enum class ExpansionKind { taylor, lagrange };
+
+/// A span of the axis over which some section parts are absent (variable section).
+struct Removal {
+  std::vector<int> parts;  ///< part indices of the section mesh
+  double from = 0, to = 0; ///< y range; must fall on element boundaries
+};
+
+/// Everything that defines a beam, independent of scene files.
+struct BeamOptions {
+  ExpansionKind expansion = ExpansionKind::taylor;
+  int taylor_order = 1;             ///< N of TE-N
+  bool poisson_correction = false;  ///< TE: decoupled normal stresses (σ = E ε for normal components)
+  double from = 0, to = 1;          ///< axis span (y)
+  int elements = 10;
+  int element_order = 3;            ///< 1 = B2, 2 = B3, 3 = B4
+  AxialIntegration integration = AxialIntegration::full;
+  std::vector<Removal> removals;
+};
+
+/// A CUF beam body. Body nodes are pairs (beam node i, expansion term τ) that some element uses;
+/// its stiffness is given per beam element (TE) or per (beam element, section cell) (LE).
+class CufBeam : public Body {
+ public:
+  CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& material, BeamOptions options);
+
+  std::size_t node_count() const override { return node_pairs_.size(); }
+  std::size_t element_count() const override { return elements_.size(); }
+  void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
+  void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
+  bool contains(const Vec3& x, double tol) const override;
+  Basis basis_at(const Vec3& x) const override;
+  std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;
+  Sample sample(const Vec3& x, std::span<const double> u) const override;
+  void describe(nlohmann::json& out) const override;
+
+  /// Number of expansion terms per beam node (TE: (N+1)(N+2)/2; LE: section nodes).
+  int term_count() const { return terms_; }
+  /// Beam elements kept (with at least one active cell) out of options().elements.
+  int kept_elements() const;
+  const BeamOptions& options() const { return opt_; }
+  const SectionMesh& mesh() const { return *mesh_; }
+  /// Constitutive matrix used (with the Poisson correction when on).
+  const Mat6& constitutive() const { return c_; }
+  /// Cells active in beam element e (empty when the element is dropped).
+  const std::vector<int>& active_cells(int e) const { return active_[e]; }
+  /// y of beam node i.
+  double node_y(int i) const;
+
+ private:
+  struct Element {
+    int beam_element;
+    int cell;  ///< LE: the section cell; TE: −1 (all active cells)
+    std::vector<std::size_t> nodes;
+    const NineMatrices* section;  ///< section nucleus of this element
+  };
+  /// Expansion values at (x, z) in beam element e: terms and their body node columns.
+  struct Evaluated {
+    std::vector<int> terms;  ///< expansion term ids τ
+    ExpansionValues v;
+  };
+  bool evaluate(int e, double x, double z, double tol, Evaluated& out) const;
+  int element_of(double y, double x, double z, double tol) const;
+  long pair_node(int beam_node, int term) const { return node_of_pair_[static_cast<std::size_t>(beam_node) * terms_ + term]; }
+
+  std::shared_ptr<const SectionMesh> mesh_;
+  BeamOptions opt_;
+  Mat6 c_;
+  NineBlocks q_;
+  int terms_ = 0;
+  std::unique_ptr<TaylorBasis> taylor_;
+  std::vector<std::vector<int>> active_;             ///< per beam element
+  std::vector<std::pair<int, int>> node_pairs_;      ///< body node -> (beam node, term)
+  std::vector<long> node_of_pair_;                   ///< (beam node, term) -> body node or −1
+  std::vector<Element> elements_;
+  NineMatrices axial_;                               ///< equal-length elements share it
+  std::map<std::vector<int>, NineMatrices> te_section_;  ///< TE: per active cell set
+  std::vector<NineMatrices> le_section_;                 ///< LE: per cell
+};
+
+/// Registers body cuf_beam and loads surface_traction, line_load.
+void register_plugin(Registry& registry);
+
+}  // namespace peribeam::cuf
