@@ -6,9 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "core/build_context.hpp"
 #include "core/error.hpp"
 #include "core/kernel.hpp"
+#include "geometry/section_mesh.hpp"
 #include "plugins/builtin.hpp"
+#include "tools/vtu_writer.hpp"
 
 namespace {
 
@@ -17,6 +20,7 @@ constexpr const char* kUsage = R"(peribeam — refined CUF beams with embedded p
 usage:
   peribeam run SCENE [-o DIR] [--set PATH=VALUE]... [-q|-v] [--no-progress]
   peribeam check SCENE [--set PATH=VALUE]...
+  peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam plugins
   peribeam describe TYPE
   peribeam version
@@ -26,6 +30,7 @@ commands:
   run       solve a scene; writes DIR/results.json, DIR/scene.resolved.yaml and the scene's outputs
             (DIR defaults to results/<scene name>)
   check     parse and validate a scene without solving it
+  section   mesh the scene's cross-sections; print their properties and write DIR/section_<name>.vtu
   plugins   list every registered type by kind
   describe  print the parameters of a type (defaults, units, ranges, docs)
   version   print the version
@@ -138,6 +143,65 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   return 0;
 }
 
+/// VTK point order of a tensor-product cell (entry i + (p+1)·j at (ξ_i, η_j)): corners, then the
+/// edge nodes of edges (0,1), (1,2), (3,2), (0,3) in increasing ξ or η, then the interior in tensor
+/// order — VTK's Lagrange quadrilateral, which for p = 2 is also its biquadratic quad.
+std::vector<long> vtk_quad_order(const std::vector<int>& cell, int p) {
+  const int n1 = p + 1;
+  auto at = [&](int i, int j) { return static_cast<long>(cell[i + n1 * j]); };
+  std::vector<long> out{at(0, 0), at(p, 0), at(p, p), at(0, p)};
+  for (int i = 1; i < p; ++i) out.push_back(at(i, 0));
+  for (int j = 1; j < p; ++j) out.push_back(at(p, j));
+  for (int i = 1; i < p; ++i) out.push_back(at(i, p));
+  for (int j = 1; j < p; ++j) out.push_back(at(0, j));
+  for (int j = 1; j < p; ++j)
+    for (int i = 1; i < p; ++i) out.push_back(at(i, j));
+  return out;
+}
+
+int section_command(const Args& a, peribeam::Kernel& kernel) {
+  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam section SCENE [-o DIR]");
+  const std::filesystem::path file = a.positional[0];
+  auto scene = kernel.load(file, a.overrides);
+  if (scene->sections.empty()) throw peribeam::InputError(file.string() + ": the scene defines no sections");
+  const std::filesystem::path dir =
+      a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
+  std::filesystem::create_directories(dir);
+  peribeam::BuildContext ctx;
+  ctx.scene_dir = scene->file.parent_path();
+  ctx.verbosity = a.verbosity;
+  for (const auto& p : scene->sections) {
+    const peribeam::TypeInfo* info = kernel.registry().find(peribeam::Kind::section, p.type);
+    if (!info) p.fail("", "unknown section type '" + p.type + "'");
+    auto section = std::dynamic_pointer_cast<peribeam::MeshedSection>(info->factory(p, ctx));
+    if (!section) p.fail("", "section type '" + p.type + "' does not make a meshed section");
+    const peribeam::SectionMesh& m = section->mesh;
+    const peribeam::SectionProperties& q = section->properties;
+    if (a.verbosity > 0) {
+      std::printf("section %s (%s, L%d): %zu nodes, %zu cells, %zu parts\n", p.name.c_str(), p.type.c_str(),
+                  m.nodes_per_cell(), m.nodes.size(), m.cells.size(), m.part_names.size());
+      std::printf("  area %.10g  centroid (%.10g, %.10g)\n  Ixx %.10g  Izz %.10g  Ixz %.10g\n", q.area, q.centroid[0],
+                  q.centroid[1], q.ixx, q.izz, q.ixz);
+    }
+    peribeam::VtuGrid g;
+    for (const auto& x : m.nodes) g.points.insert(g.points.end(), {x[0], 0.0, x[1]});  // section plane y = 0
+    const peribeam::VtuCell type = m.order == 1   ? peribeam::VtuCell::quad
+                                   : m.order == 2 ? peribeam::VtuCell::biquadratic_quad
+                                                  : peribeam::VtuCell::lagrange_quadrilateral;
+    peribeam::VtuArray part{"part", 1, {}};
+    for (std::size_t c = 0; c < m.cells.size(); ++c) {
+      g.cell_types.push_back(type);
+      g.cells.push_back(vtk_quad_order(m.cells[c], m.order));
+      part.values.push_back(m.cell_part[c]);
+    }
+    g.cell_data.push_back(part);
+    const auto out = dir / ("section_" + p.name + ".vtu");
+    peribeam::write_vtu(out, g);
+    if (a.verbosity > 0) std::printf("  wrote %s\n", out.string().c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -160,6 +224,7 @@ int main(int argc, char** argv) {
     }
     if (a.command == "run") return run(a, kernel, false);
     if (a.command == "check") return run(a, kernel, true);
+    if (a.command == "section") return section_command(a, kernel);
     throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
   } catch (const peribeam::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -1,0 +1,2 @@
+add_library(peribeam_sections STATIC sections.cpp)
+target_link_libraries(peribeam_sections PUBLIC peribeam_core peribeam_geometry)
