@@ -63,6 +63,10 @@ class Body : public SceneObject {
   virtual Sample sample(const Vec3& x, std::span<const double> u) const = 0;
   /// Body-specific facts for results.json (element type, expansion, ...).
   virtual void describe(nlohmann::json& out) const;
+  /// Called once constraints and couplings are known, before assembly: held[d] is true for each
+  /// body-local dof d that a constraint fixes or a coupling ties. Throws NumericalError naming the
+  /// nodes that could still move freely (e.g. a PD piece cut loose by a crack). Default: no check.
+  virtual void check_support(const std::vector<bool>& held) const {}
 };
 
 }  // namespace peribeam

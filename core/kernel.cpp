@@ -205,6 +205,18 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
                            "' is neither constrained nor coupled to another body: its rigid-body motions make the "
                            "system singular (add a clamp or fix constraint)");
   }
+  // Bodies that know their own mechanisms (pieces cut loose, partly held parts) check them here.
+  for (const auto& b : run.bodies) {
+    std::vector<bool> held(b->dof_count(), false);
+    const std::size_t off = dofs.offset(*b);
+    for (std::size_t d = 0; d < b->dof_count(); ++d) held[d] = dofs.equation(off + d) < 0;
+    for (const auto& m : mpcs) {
+      if (m.slave.body == b.get()) held[m.slave.dof] = true;
+      for (const auto& [ref, w] : m.masters)
+        if (ref.body == b.get()) held[ref.dof] = true;
+    }
+    b->check_support(held);
+  }
   SystemAssembler assembler(dofs);
   const double t_pattern = now_seconds();
   assembler.build_pattern(progress);

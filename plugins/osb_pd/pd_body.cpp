@@ -1,0 +1,268 @@
+#include "plugins/osb_pd/pd_body.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace peribeam::pd {
+
+namespace {
+
+std::string id_list(const std::vector<std::size_t>& ids, std::size_t show = 8) {
+  std::ostringstream o;
+  for (std::size_t k = 0; k < ids.size() && k < show; ++k) o << (k ? ", " : "") << ids[k];
+  if (ids.size() > show) o << ", ...";
+  return o.str();
+}
+
+std::string point_text(const Vec3& x) {
+  std::ostringstream o;
+  o << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+  return o.str();
+}
+
+}  // namespace
+
+long long PdBody::key(long i, long j, long k) const {
+  // 21 bits per axis, offset so that negative indices fit.
+  constexpr long long off = 1LL << 20;
+  return ((static_cast<long long>(i) + off) << 42) | ((static_cast<long long>(j) + off) << 21) | (static_cast<long long>(k) + off);
+}
+
+PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(std::move(grid)), opt_(std::move(options)) {
+  set_name(name);
+  const double dx = grid_.spacing;
+  const std::string who = "PD body '" + name + "'";
+  if (grid_.size() == 0) throw PdInputError("region", who + ": the region holds no grid point at spacing " + std::to_string(dx));
+  if (opt_.horizon < dx * (1 - 1e-12))
+    throw PdInputError("horizon", who + ": the horizon δ = " + std::to_string(opt_.horizon) +
+                                      " is smaller than the spacing Δx = " + std::to_string(dx) +
+                                      ": families would hold no particle (use δ >= Δx, typically 2 to 4 Δx)");
+  if (opt_.bond_based && std::abs(opt_.poisson_ratio - 0.25) > 1e-12)
+    throw PdInputError("material", who + ": bond-based PD has ν = 1/4 fixed, the material has ν = " +
+                                       std::to_string(opt_.poisson_ratio) + " (use type osb_pd)");
+  for (std::size_t p = 0; p < grid_.size(); ++p) {
+    const auto& ix = grid_.index[p];
+    by_index_[key(ix[0], ix[1], ix[2])] = static_cast<std::uint32_t>(p);
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  families_ = find_families(grid_.positions, opt_.horizon, dx, opt_.partial_volumes);
+  search_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<std::size_t> had_bonds(grid_.size());
+  for (std::size_t i = 0; i < grid_.size(); ++i) had_bonds[i] = families_.offset[i + 1] - families_.offset[i];
+  bonds_cut_ = remove_cut_bonds(families_, grid_.positions, opt_.cracks);
+
+  // Guards: no particle may be left without bonds, or with bonds in fewer than three directions
+  // (it could then move without resistance and the system would be singular).
+  std::vector<std::size_t> lonely, flat;
+  for (std::size_t i = 0; i < grid_.size(); ++i) {
+    const std::size_t b0 = families_.offset[i], b1 = families_.offset[i + 1];
+    if (b0 == b1) {
+      lonely.push_back(i);
+      continue;
+    }
+    Eigen::Matrix3d t = Eigen::Matrix3d::Zero();
+    for (std::size_t k = b0; k < b1; ++k) {
+      const Vec3 n = (grid_.positions[families_.neighbour[k]] - grid_.positions[i]).normalized();
+      t += n * n.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(t, Eigen::EigenvaluesOnly);
+    if (es.eigenvalues()[0] <= 1e-9 * es.eigenvalues()[2]) flat.push_back(i);
+  }
+  if (!lonely.empty()) {
+    bool by_crack = false;
+    for (std::size_t i : lonely) by_crack = by_crack || had_bonds[i] > 0;
+    throw PdInputError(by_crack ? "cracks" : "region",
+                       who + ": " + std::to_string(lonely.size()) + " particle(s) have no bonds" +
+                           (by_crack ? " once the cracks are cut" : " (isolated from the rest by more than δ)") +
+                           ": ids " + id_list(lonely) + ", the first at " + point_text(grid_.positions[lonely[0]]));
+  }
+  if (!flat.empty())
+    throw PdInputError(opt_.cracks.empty() ? "region" : "cracks",
+                       who + ": " + std::to_string(flat.size()) +
+                           " particle(s) have bonds in fewer than three independent directions (a sliver thinner than "
+                           "the horizon allows): ids " + id_list(flat) + ", the first at " + point_text(grid_.positions[flat[0]]) +
+                           "; increase the horizon or refine the spacing");
+
+  model_.x = grid_.positions;
+  model_.volume = grid_.volumes;
+  model_.families = &families_;
+  model_.delta = opt_.horizon;
+  model_.spacing = dx;
+  model_.partial_volumes = opt_.partial_volumes;
+  model_.influence = opt_.influence;
+  model_.bond_based = opt_.bond_based;
+  const double e = opt_.youngs_modulus, nu = opt_.poisson_ratio;
+  model_.bulk_modulus = e / (3 * (1 - 2 * nu));
+  model_.shear_modulus = e / (2 * (1 + nu));
+  weighted_volumes(model_);
+  if (opt_.surface_correction) correction_ = surface_correction(model_);
+  component_ = bond_components(families_, components_);
+  if (opt_.bond_based)
+    for (std::size_t i = 0; i < grid_.size(); ++i)
+      for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
+        if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
+}
+
+void PdBody::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const {
+  nodes.clear();
+  if (opt_.bond_based) {
+    nodes.push_back(pairs_[e].first);
+    nodes.push_back(families_.neighbour[pairs_[e].second]);
+    return;
+  }
+  nodes.push_back(e);
+  for (std::size_t k = families_.offset[e]; k < families_.offset[e + 1]; ++k) nodes.push_back(families_.neighbour[k]);
+}
+
+void PdBody::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
+  if (opt_.bond_based) {
+    Eigen::Matrix<double, 6, 6> k6;
+    bond_pair_stiffness(model_, pairs_[e].first, pairs_[e].second, k6);
+    ke = k6;
+    return;
+  }
+  family_stiffness(model_, e, ke);
+}
+
+long PdBody::particle_at(const Vec3& x, double tol) const {
+  const double dx = grid_.spacing;
+  const Vec3 s = (x - grid_.origin) / dx;
+  const long ci = std::lround(s[0]), cj = std::lround(s[1]), ck = std::lround(s[2]);
+  long best = -1;
+  double best_d = Region::inf;
+  // The rounded index is the nearest grid point; its neighbours matter only for points on a cell face.
+  for (long a = -1; a <= 1; ++a)
+    for (long b = -1; b <= 1; ++b)
+      for (long c = -1; c <= 1; ++c) {
+        auto it = by_index_.find(key(ci + a, cj + b, ck + c));
+        if (it == by_index_.end()) continue;
+        const Vec3 d = x - grid_.positions[it->second];
+        if (d.cwiseAbs().maxCoeff() > 0.5 * dx + tol) continue;
+        if (d.norm() < best_d) best_d = d.norm(), best = it->second;
+      }
+  return best;
+}
+
+bool PdBody::contains(const Vec3& x, double tol) const { return particle_at(x, tol) >= 0; }
+
+Basis PdBody::basis_at(const Vec3& x) const {
+  const long p = particle_at(x, 1e-9 * grid_.spacing);
+  if (p < 0) throw InputError("point " + point_text(x) + " is not in a particle cell of PD body '" + name() + "'");
+  Basis b;
+  for (int c = 0; c < 3; ++c) b[c].push_back({3 * static_cast<std::size_t>(p) + c, 1.0});
+  return b;
+}
+
+std::vector<std::size_t> PdBody::dofs_in(const Region& region, std::array<bool, 3> comps) const {
+  std::vector<std::size_t> out;
+  for (std::size_t p : particles_in(region, 1e-9 * grid_.spacing))
+    for (int c = 0; c < 3; ++c)
+      if (comps[c]) out.push_back(3 * p + c);
+  return out;
+}
+
+Sample PdBody::sample(const Vec3& x, std::span<const double> u) const {
+  Sample s;
+  Basis b = basis_at(x);
+  for (int c = 0; c < 3; ++c)
+    for (const auto& t : b[c]) s.displacement[c] += t.weight * u[t.dof];
+  return s;
+}
+
+void PdBody::describe(nlohmann::json& out) const {
+  const std::size_t n = grid_.size();
+  std::size_t fmin = static_cast<std::size_t>(-1), fmax = 0;
+  double mmin = Region::inf, mmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t s = families_.offset[i + 1] - families_.offset[i];
+    fmin = std::min(fmin, s), fmax = std::max(fmax, s);
+    mmin = std::min(mmin, model_.m[i]), mmax = std::max(mmax, model_.m[i]);
+  }
+  const char* infl[] = {"one", "inverse_distance", "gaussian"};
+  out["model"] = opt_.bond_based ? "bond_based" : "ordinary_state_based";
+  out["particles"] = n;
+  out["bonds"] = families_.bond_count() / 2;
+  out["spacing"] = grid_.spacing;
+  out["horizon"] = opt_.horizon;
+  out["horizon_factor"] = opt_.horizon / grid_.spacing;
+  out["influence"] = infl[static_cast<int>(opt_.influence)];
+  out["partial_volumes"] = opt_.partial_volumes;
+  out["family_size"] = {{"min", fmin}, {"max", fmax}, {"mean", n ? double(families_.bond_count()) / double(n) : 0.0}};
+  out["weighted_volume"] = {{"min", mmin}, {"max", mmax}};
+  out["volume"] = n * grid_.volumes[0];
+  out["pieces"] = components_;
+  out["cracks"] = {{"count", opt_.cracks.size()}, {"bonds_cut", bonds_cut_}};
+  out["neighbour_search_seconds"] = search_seconds_;
+  out["bulk_modulus"] = model_.bulk_modulus;
+  out["shear_modulus"] = model_.shear_modulus;
+  if (opt_.surface_correction)
+    out["surface_correction"] = {{"type", "energy"},
+                                 {"particles_corrected", correction_.particles_corrected},
+                                 {"dilatation_factor", {correction_.dilatation_min, correction_.dilatation_max}},
+                                 {"deviatoric_factor", {correction_.deviatoric_min, correction_.deviatoric_max}}};
+  else
+    out["surface_correction"] = {{"type", "none"}};
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields() const {
+  std::vector<double> fam(grid_.size()), piece(grid_.size());
+  for (std::size_t i = 0; i < grid_.size(); ++i) {
+    fam[i] = double(families_.offset[i + 1] - families_.offset[i]);
+    piece[i] = component_[i];
+  }
+  return {{"family_size", fam}, {"weighted_volume", model_.m}, {"piece", piece}};
+}
+
+void PdBody::check_support(const std::vector<bool>& held) const {
+  // Per bond-connected piece: the held dofs must see all six rigid motions (3 translations and 3
+  // rotations about the piece's centroid); a rank-deficient 6×6 normal matrix means a free motion.
+  std::vector<Vec3> centroid(components_, Vec3::Zero());
+  std::vector<std::size_t> count(components_, 0);
+  std::vector<Vec3> lo(components_, Vec3::Constant(Region::inf)), hi(components_, Vec3::Constant(-Region::inf));
+  for (std::size_t p = 0; p < grid_.size(); ++p) {
+    const auto c = component_[p];
+    centroid[c] += grid_.positions[p];
+    ++count[c];
+    lo[c] = lo[c].cwiseMin(grid_.positions[p]);
+    hi[c] = hi[c].cwiseMax(grid_.positions[p]);
+  }
+  std::vector<Eigen::Matrix<double, 6, 6>> normal(components_, Eigen::Matrix<double, 6, 6>::Zero());
+  for (std::size_t c = 0; c < components_; ++c) centroid[c] /= double(count[c]);
+  for (std::size_t d = 0; d < held.size(); ++d) {
+    if (!held[d]) continue;
+    const std::size_t p = d / 3;
+    const int a = static_cast<int>(d % 3);
+    const auto c = component_[p];
+    const double size = std::max((hi[c] - lo[c]).maxCoeff(), grid_.spacing);
+    const Vec3 r = (grid_.positions[p] - centroid[c]) / size;
+    Eigen::Matrix<double, 6, 1> row = Eigen::Matrix<double, 6, 1>::Zero();
+    row[a] = 1;
+    for (int w = 0; w < 3; ++w) row[3 + w] = Vec3::Unit(w).cross(r)[a];
+    normal[c] += row * row.transpose();
+  }
+  for (std::size_t c = 0; c < components_; ++c) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(normal[c], Eigen::EigenvaluesOnly);
+    int free_modes = 0;
+    for (int k = 0; k < 6; ++k) free_modes += es.eigenvalues()[k] <= 1e-10 * std::max(1.0, es.eigenvalues()[5]);
+    if (free_modes == 0) continue;
+    std::vector<std::size_t> ids;
+    for (std::size_t p = 0; p < grid_.size() && ids.size() < 9; ++p)
+      if (component_[p] == c) ids.push_back(p);
+    std::ostringstream o;
+    o << "PD body '" << name() << "': ";
+    if (components_ > 1)
+      o << "piece " << c << " of " << components_ << " (the bonds, after the cracks, split the body) with " << count[c]
+        << " particles (ids " << id_list(ids) << ") in the box " << point_text(lo[c]) << "–" << point_text(hi[c]);
+    else
+      o << "the body (" << count[c] << " particles)";
+    o << " is held against only " << 6 - free_modes << " of its 6 rigid-body motions: the system is singular "
+      << "(fix or clamp more particles of it, or check that no crack cuts it loose)";
+    throw NumericalError(o.str());
+  }
+}
+
+}  // namespace peribeam::pd

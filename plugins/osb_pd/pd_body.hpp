@@ -1,0 +1,91 @@
+#pragma once
+/// The peridynamic body (types `osb_pd` and `bond_pd`): a particle grid, its families after
+/// pre-cracks, and the linearized stiffness of DESIGN.md §5.2, seen through Body and ParticleSet.
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/body.hpp"
+#include "core/error.hpp"
+#include "core/particle_set.hpp"
+#include "geometry/particle_grid.hpp"
+#include "plugins/osb_pd/pd_kernels.hpp"
+
+namespace peribeam::pd {
+
+/// Everything a PD body needs besides its grid; all lengths in scene units.
+struct PdOptions {
+  double youngs_modulus = 1;     ///< E (stress)
+  double poisson_ratio = 0.25;   ///< ν; bond-based bodies require 1/4
+  double horizon = 3;            ///< δ (length), >= Δx
+  Influence influence = Influence::one;
+  bool partial_volumes = false;  ///< partial-volume factors β near the horizon's edge
+  bool surface_correction = false;  ///< energy-based directional surface correction
+  bool bond_based = false;       ///< bond-based PD (one element per bond pair, no dilatation)
+  std::vector<Crack> cracks;     ///< bonds crossing these are removed before anything else
+};
+
+/// An input problem found while building a PD body; `key` names the scene parameter to blame.
+class PdInputError : public InputError {
+ public:
+  PdInputError(std::string key, const std::string& message) : InputError(message), key_(std::move(key)) {}
+  /// The parameter (horizon, region, cracks, ...) the message is about.
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+/// A PD body. Node p = particle p; element e = particle e's family ({e} ∪ family(e)) for OSB, the
+/// bond pair e for bond-based PD. basis_at and sample use the particle whose cell (the cube of edge
+/// Δx around it) contains the point: PD has no interpolation between particles.
+class PdBody : public Body, public ParticleSet {
+ public:
+  /// Builds families, removes cut bonds, computes weighted volumes and corrections, and checks the
+  /// result (no particle without bonds, bond directions spanning 3D). Throws PdInputError.
+  PdBody(std::string name, ParticleGrid grid, PdOptions options);
+
+  std::size_t node_count() const override { return grid_.size(); }
+  std::size_t element_count() const override { return opt_.bond_based ? pairs_.size() : grid_.size(); }
+  void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
+  void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
+  bool contains(const Vec3& x, double tol) const override;
+  Basis basis_at(const Vec3& x) const override;
+  std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;
+  Sample sample(const Vec3& x, std::span<const double> u) const override;
+  void describe(nlohmann::json& out) const override;
+  /// Every bond-connected piece must be held against all six rigid motions by its held dofs.
+  void check_support(const std::vector<bool>& held) const override;
+
+  std::span<const Vec3> particle_positions() const override { return grid_.positions; }
+  std::span<const double> particle_volumes() const override { return grid_.volumes; }
+  double particle_spacing() const override { return grid_.spacing; }
+  /// family_size, weighted_volume, piece (bond-connected component) of every particle.
+  std::vector<std::pair<std::string, std::vector<double>>> particle_fields() const override;
+
+  /// The kernels' view of this body (families, ω, m, correction factors).
+  const Model& model() const { return model_; }
+  /// Families after pre-cracks.
+  const Families& families() const { return families_; }
+  /// Bond pairs removed by pre-cracks.
+  std::size_t bonds_cut() const { return bonds_cut_; }
+  /// Seconds spent in the neighbour search.
+  double neighbour_search_seconds() const { return search_seconds_; }
+  /// Particle whose cell contains x (grown by tol), or −1.
+  long particle_at(const Vec3& x, double tol) const;
+
+ private:
+  ParticleGrid grid_;
+  PdOptions opt_;
+  Families families_;
+  Model model_;
+  CorrectionReport correction_;
+  std::vector<std::pair<std::uint32_t, std::size_t>> pairs_;  // bond-based: (i, bond index of i → j > i)
+  std::unordered_map<long long, std::uint32_t> by_index_;      // grid index key → particle
+  std::size_t bonds_cut_ = 0, components_ = 0;
+  std::vector<std::uint32_t> component_;
+  double search_seconds_ = 0;
+  long long key(long i, long j, long k) const;
+};
+
+}  // namespace peribeam::pd

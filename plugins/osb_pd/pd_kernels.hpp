@@ -1,0 +1,114 @@
+#pragma once
+/// Kernels of linearized, static ordinary state-based peridynamics (DESIGN.md §5.2) as free functions
+/// over arrays: neighbour search, pre-cracks, weighted volumes, surface-correction factors, the
+/// family stiffness and the internal force. No scene, registry or file in here.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace peribeam::pd {
+
+/// Influence function ω(r) of a bond of length r in a horizon δ.
+enum class Influence {
+  one,               ///< ω = 1
+  inverse_distance,  ///< ω = δ / r
+  gaussian,          ///< ω = exp(−r²/δ²) (smooth)
+};
+/// ω(r) for horizon δ.
+double influence(Influence kind, double r, double delta);
+
+/// Families in CSR form, both directions stored: the bonds of particle i are k in
+/// [offset[i], offset[i+1]), joining i to neighbour[k] (the family is sorted by neighbour id).
+struct Families {
+  std::vector<std::size_t> offset;     ///< size n + 1
+  std::vector<std::uint32_t> neighbour;
+  std::vector<double> beta;            ///< partial-volume factor β_ij of each bond, in (0, 1]
+  std::size_t particle_count() const { return offset.empty() ? 0 : offset.size() - 1; }
+  std::size_t bond_count() const { return neighbour.size(); }  ///< directed bonds (twice the pairs)
+};
+
+/// Neighbour search by cell binning (cells of edge R, 27 cells per query, OpenMP over particles).
+/// Without partial volumes the family is every j ≠ i with |x_j − x_i| <= δ (β = 1); with them it is
+/// |ξ| <= δ + Δx/2 and β = 1 for r <= δ − Δx/2, β = (δ + Δx/2 − r)/Δx in between. Distances are
+/// compared with a tolerance of 1e-9·Δx so that lattice points exactly at δ are in.
+Families find_families(std::span<const Vec3> x, double delta, double spacing, bool partial_volumes);
+
+/// A pre-crack surface: a planar polygon (vertices in order) or a set of triangles.
+struct Crack {
+  std::vector<std::array<Vec3, 3>> triangles;  ///< the surface as triangles (a polygon is fanned)
+  std::string label;                           ///< for messages ("crack 0")
+};
+/// A planar convex-or-not polygon split into a triangle fan from its first vertex; throws
+/// std::invalid_argument when the vertices are fewer than 3 or not coplanar (relative 1e-9).
+Crack polygon_crack(const std::vector<Vec3>& vertices, std::string label);
+
+/// True when the open segment (a, b) crosses triangle t: a and b strictly on opposite sides of its
+/// plane and the crossing point inside the closed triangle. Bonds that merely touch the crack plane
+/// at a particle are kept.
+bool segment_crosses(const Vec3& a, const Vec3& b, const std::array<Vec3, 3>& t);
+
+/// Removes every bond whose segment crosses a crack; returns the number of bond pairs removed.
+std::size_t remove_cut_bonds(Families& f, std::span<const Vec3> x, std::span<const Crack> cracks);
+
+/// Material and discretization of a linearized OSB-PD body: everything the kernels below read.
+struct Model {
+  std::span<const Vec3> x;               ///< positions (length), n
+  std::span<const double> volume;        ///< V_i (length³), n
+  const Families* families = nullptr;
+  double delta = 1;                      ///< horizon δ (length)
+  double spacing = 1;                    ///< grid spacing Δx (length)
+  bool partial_volumes = false;          ///< the families carry partial-volume factors (see find_families)
+  Influence influence = Influence::one;
+  double bulk_modulus = 1;               ///< K_b = E / (3(1 − 2ν))
+  double shear_modulus = 1;              ///< μ = E / (2(1 + ν))
+  bool bond_based = false;               ///< drop the dilatation part (bond-based PD, ν = 1/4)
+  std::vector<double> omega;             ///< ω of each directed bond
+  std::vector<double> m;                 ///< weighted volume m_i = Σ_j ω r² β V_j, n
+  /// Surface-correction factors of each directed bond for the dilatation (G^D) and the deviatoric
+  /// part (G^S); empty = 1 (no correction).
+  std::vector<double> g_dilatation, g_deviatoric;
+};
+
+/// Fills model.omega and model.m from the positions, volumes and families.
+void weighted_volumes(Model& model);
+
+/// Surface-correction statistics.
+struct CorrectionReport {
+  std::size_t particles_corrected = 0;  ///< particles with a factor off 1 by more than 1e-6
+  double dilatation_min = 1, dilatation_max = 1, deviatoric_min = 1, deviatoric_max = 1;  ///< per-particle factors
+};
+
+/// Energy-based directional surface correction. For each particle i and axis k the uniaxial strain
+/// u = x_k e_k gives a dilatation θ_ik and a deviatoric energy W_ik; the factors D_ik = 1/θ_ik and
+/// S_ik = W_∞/W_ik (W_∞ of a complete lattice family) restore the bulk values. A bond takes the
+/// ellipsoidal mean G = (Σ_k (n_k/ḡ_k)²)^(−1/2) of ḡ_k = (F_ik + F_jk)/2 for F = D and F = S, so the
+/// corrected energy stays a sum of squares (K symmetric, positive semi-definite).
+CorrectionReport surface_correction(Model& model);
+
+/// Energy of particle i's family, V_i W_i, for body displacements u (3n, node-major):
+///   W_i = (K_b/2) θ_i² + (15μ/(2 m_i)) Σ_j ω G^S β V_j (e_ij − θ_i r/3)²,
+///   θ_i = (3/m_i) Σ_j ω G^D r β V_j e_ij,  e_ij = n·(u_j − u_i).
+/// The bond-based variant keeps only (15μ/(2 m_i)) Σ_j ω G^S β V_j e_ij².
+double family_energy(const Model& model, std::size_t i, std::span<const double> u);
+
+/// Hessian of family_energy(i) in the node order {i, family(i)...}: a dense 3(n_f+1) square block,
+///   K_i = V_i [ α Σ_j s_j a_j a_jᵀ + (K_b + α q/9) g gᵀ − α (h gᵀ + g hᵀ) ],
+/// α = 15μ/m_i, s_j = ω G^S β V_j, q = Σ s_j r_j², g = Σ c_j a_j with c_j = (3/m_i) ω G^D r_j β V_j,
+/// h = Σ (s_j r_j/3) a_j, a_j = ∂e_ij/∂u (n at j, −n at i). Thread-safe (no shared state).
+void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke);
+
+/// Bond-based stiffness of the bond pair (i, j) (6 × 6, nodes {i, j}): both families' terms,
+/// k = ω G^S β V_i V_j (α_i + α_j) on [n; −n][n; −n]ᵀ. bond_index is the bond k of i pointing at j.
+void bond_pair_stiffness(const Model& model, std::size_t i, std::size_t bond_index, Eigen::Matrix<double, 6, 6>& ke);
+
+/// Internal force f = ∂(Σ_i V_i W_i)/∂u by force states (bond by bond, no matrix), f of size 3n.
+void internal_force(const Model& model, std::span<const double> u, std::span<double> f);
+
+/// Connected components of the bond graph: label of each particle (0, 1, ...) and their count.
+std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count);
+
+}  // namespace peribeam::pd

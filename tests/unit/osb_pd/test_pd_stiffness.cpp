@@ -1,0 +1,215 @@
+// Requirement (issue 4 §3 and Verification): the assembled OSB-PD stiffness is symmetric and equals
+// central finite differences of the internal force on small random grids (every influence function,
+// with and without partial volumes, cracks and the surface correction); the internal force is the
+// gradient of the energy of DESIGN §5.2 written out independently here; at ν = 1/4 the OSB and
+// bond-based matrices are equal; under an affine field, particles whose horizon and whose neighbours'
+// horizons lie inside the body carry zero net force.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <memory>
+#include <random>
+
+#include "plugins/osb_pd/pd_body.hpp"
+
+using namespace peribeam;
+using namespace peribeam::pd;
+
+namespace {
+
+/// A random subset (70 %) of a jittered-free 5×4×4 lattice of spacing 1, plus a filled core so the grid
+/// stays connected.
+ParticleGrid random_grid(unsigned seed) {
+  std::mt19937 gen(seed);
+  std::bernoulli_distribution keep(0.7);
+  ParticleGrid g;
+  g.spacing = 1;
+  for (long j = 0; j < 4; ++j)
+    for (long k = 0; k < 4; ++k)
+      for (long i = 0; i < 5; ++i) {
+        const bool core = i >= 1 && i <= 3 && j >= 1 && j <= 2 && k >= 1 && k <= 2;
+        if (!core && !keep(gen)) continue;
+        g.positions.emplace_back(double(i), double(j), double(k));
+        g.index.push_back({i, j, k});
+      }
+  g.volumes.assign(g.size(), 1.0);
+  return g;
+}
+
+Eigen::MatrixXd dense_stiffness(const PdBody& b) {
+  const Eigen::Index n = static_cast<Eigen::Index>(b.dof_count());
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
+  std::vector<std::size_t> nodes;
+  Eigen::MatrixXd ke;
+  for (std::size_t e = 0; e < b.element_count(); ++e) {
+    b.element_nodes(e, nodes);
+    b.element_matrix(e, ke);
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      for (std::size_t c = 0; c < nodes.size(); ++c)
+        k.block<3, 3>(3 * Eigen::Index(nodes[a]), 3 * Eigen::Index(nodes[c])) += ke.block<3, 3>(3 * Eigen::Index(a), 3 * Eigen::Index(c));
+  }
+  return k;
+}
+
+Eigen::VectorXd force(const PdBody& b, const Eigen::VectorXd& u) {
+  Eigen::VectorXd f(u.size());
+  internal_force(b.model(), std::span<const double>(u.data(), std::size_t(u.size())), std::span<double>(f.data(), std::size_t(f.size())));
+  return f;
+}
+
+/// The energy Σ_i V_i W_i of DESIGN §5.2 written directly from the formulas (no correction factors).
+double design_energy(const PdBody& b, const Eigen::VectorXd& u, double kb, double mu) {
+  const Families& f = b.families();
+  const auto x = b.particle_positions();
+  const auto v = b.particle_volumes();
+  const Model& md = b.model();
+  double total = 0;
+  for (std::size_t i = 0; i < f.particle_count(); ++i) {
+    double m = 0, theta = 0;
+    std::vector<double> e, r, w;
+    for (std::size_t k = f.offset[i]; k < f.offset[i + 1]; ++k) {
+      const std::size_t j = f.neighbour[k];
+      const Vec3 xi = x[j] - x[i];
+      const Vec3 n = xi.normalized();
+      const Vec3 du = u.segment<3>(3 * Eigen::Index(j)) - u.segment<3>(3 * Eigen::Index(i));
+      r.push_back(xi.norm());
+      e.push_back(n.dot(du));
+      w.push_back(md.omega[k] * f.beta[k] * v[j]);
+      m += w.back() * r.back() * r.back();
+    }
+    for (std::size_t q = 0; q < e.size(); ++q) theta += 3.0 / m * w[q] * r[q] * e[q];
+    double dev = 0;
+    for (std::size_t q = 0; q < e.size(); ++q) dev += w[q] * std::pow(e[q] - theta * r[q] / 3.0, 2);
+    total += v[i] * (0.5 * kb * theta * theta + 15.0 * mu / (2.0 * m) * dev);
+  }
+  return total;
+}
+
+struct Case {
+  Influence influence;
+  bool partial, crack, correction;
+};
+
+}  // namespace
+
+TEST(PdStiffness, EqualsFiniteDifferencesOfInternalForce) {
+  const Influence infl[] = {Influence::one, Influence::inverse_distance, Influence::gaussian};
+  unsigned seed = 1;
+  for (Influence in : infl)
+    for (bool partial : {false, true})
+      for (bool crack : {false, true})
+        for (bool corr : {false, true}) {
+          PdOptions o;
+          o.youngs_modulus = 70e3;
+          o.poisson_ratio = 0.2;
+          o.horizon = 1.8;
+          o.influence = in;
+          o.partial_volumes = partial;
+          o.surface_correction = corr;
+          // A crack patch across the middle of x (between lattice planes x = 1 and 2), not cutting the body apart.
+          if (crack) o.cracks.push_back(polygon_crack({Vec3(1.5, -1, -1), Vec3(1.5, 2.5, -1), Vec3(1.5, 2.5, 1.6), Vec3(1.5, -1, 1.6)}, "c"));
+          // A random grid may leave a corner particle with coplanar bonds (rejected by the guard): draw again.
+          std::unique_ptr<PdBody> bp;
+          while (!bp) {
+            try {
+              bp = std::make_unique<PdBody>("fd", random_grid(seed++), o);
+            } catch (const PdInputError&) {
+            }
+          }
+          const PdBody& b = *bp;
+          if (crack) EXPECT_GT(b.bonds_cut(), 0u);
+          const Eigen::MatrixXd k = dense_stiffness(b);
+          const double kmax = k.cwiseAbs().maxCoeff();
+          // Symmetric to round-off (1e-12 of the largest entry).
+          EXPECT_LE((k - k.transpose()).cwiseAbs().maxCoeff(), 1e-12 * kmax);
+          // Central differences of the (linear) internal force: exact up to round-off, h = 1e-3.
+          const Eigen::Index n = k.rows();
+          Eigen::MatrixXd fd(n, n);
+          const double h = 1e-3;
+          for (Eigen::Index c = 0; c < n; ++c) {
+            Eigen::VectorXd up = Eigen::VectorXd::Zero(n), um = up;
+            up[c] = h;
+            um[c] = -h;
+            fd.col(c) = (force(b, up) - force(b, um)) / (2 * h);
+          }
+          EXPECT_LE((k - fd).cwiseAbs().maxCoeff(), 1e-9 * kmax)
+              << "influence " << int(in) << " partial " << partial << " crack " << crack << " correction " << corr;
+          // Positive semi-definite: smallest eigenvalue >= −1e-10·max (W >= 0).
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(k, Eigen::EigenvaluesOnly);
+          EXPECT_GE(es.eigenvalues()[0], -1e-10 * es.eigenvalues()[n - 1]);
+          // Six rigid modes exactly (the grid is one piece): eigenvalue 7 is well above zero.
+          EXPECT_GT(es.eigenvalues()[6], 1e-8 * es.eigenvalues()[n - 1]);
+          if (!corr) {
+            // The force is the gradient of the DESIGN §5.2 energy (central differences, h = 1e-4 on
+            // a random u of size 1e-2; the energy is quadratic, so the error is round-off: 1e-6 relative).
+            std::mt19937 gen(seed);
+            std::uniform_real_distribution<double> d(-1e-2, 1e-2);
+            Eigen::VectorXd u(n);
+            for (Eigen::Index q = 0; q < n; ++q) u[q] = d(gen);
+            const Eigen::VectorXd f = force(b, u);
+            const double kb = 70e3 / (3 * (1 - 0.4)), mu = 70e3 / (2 * 1.2);
+            for (Eigen::Index q = 0; q < n; q += 7) {
+              Eigen::VectorXd up = u, um = u;
+              up[q] += 1e-4;
+              um[q] -= 1e-4;
+              const double g = (design_energy(b, up, kb, mu) - design_energy(b, um, kb, mu)) / 2e-4;
+              EXPECT_NEAR(f[q], g, 1e-6 * f.cwiseAbs().maxCoeff());
+            }
+          }
+        }
+}
+
+TEST(PdStiffness, QuarterPoissonRatioOsbEqualsBondBased) {
+  for (Influence in : {Influence::one, Influence::inverse_distance})
+    for (bool partial : {false, true}) {
+      PdOptions o;
+      o.youngs_modulus = 200e3;
+      o.poisson_ratio = 0.25;
+      o.horizon = 2.0;
+      o.influence = in;
+      o.partial_volumes = partial;
+      PdBody osb("osb", random_grid(7), o);
+      o.bond_based = true;
+      PdBody bb("bb", random_grid(7), o);
+      const Eigen::MatrixXd a = dense_stiffness(osb), b = dense_stiffness(bb);
+      // Equal to round-off: K_b − 5μ/3 = 0 at ν = 1/4 (relative 1e-12 of the largest entry).
+      EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-12 * a.cwiseAbs().maxCoeff());
+    }
+}
+
+TEST(PdStiffness, AffineFieldPatchTest) {
+  // 11³ particles, δ = 2Δx: particles at >= 2δ from every face (indices 4…6) have complete families and
+  // so do all their neighbours; their net force under u = H x + c must vanish.
+  ParticleGrid g = grid_in_box({1.0, Vec3(0, 0, 0)}, Vec3(0, 0, 0), Vec3(10, 10, 10));
+  Eigen::Matrix3d hm;
+  hm << 1e-3, 2e-4, -3e-4, 5e-4, -7e-4, 1e-4, -2e-4, 6e-4, 4e-4;
+  const Vec3 c(0.1, -0.2, 0.3);
+  for (Influence in : {Influence::one, Influence::inverse_distance, Influence::gaussian})
+    for (bool partial : {false, true}) {
+      PdOptions o;
+      o.youngs_modulus = 75e3;
+      o.poisson_ratio = 0.2;
+      o.horizon = 2.0;
+      o.influence = in;
+      o.partial_volumes = partial;
+      PdBody b("patch", g, o);
+      Eigen::VectorXd u(3 * Eigen::Index(g.size()));
+      for (std::size_t p = 0; p < g.size(); ++p) u.segment<3>(3 * Eigen::Index(p)) = hm * g.positions[p] + c;
+      const Eigen::VectorXd f = force(b, u);
+      const double fmax = f.cwiseAbs().maxCoeff();  // near-surface particles: the scale of the forces
+      ASSERT_GT(fmax, 0);
+      const double reach = partial ? 2.5 : 2.0;
+      int checked = 0;
+      for (std::size_t p = 0; p < g.size(); ++p) {
+        const auto& ix = g.index[p];
+        bool deep = true;
+        for (int a = 0; a < 3; ++a) deep = deep && ix[a] >= 2 * reach && ix[a] <= 10 - 2 * reach;
+        if (!deep) continue;
+        ++checked;
+        // Zero to round-off: 1e-12 of the largest nodal force.
+        EXPECT_LE(f.segment<3>(3 * Eigen::Index(p)).cwiseAbs().maxCoeff(), 1e-12 * fmax) << "particle " << p;
+      }
+      EXPECT_GT(checked, 0);
+      // The complete family's dilatation equals tr H exactly (cubic symmetry): checked through θ-energy.
+    }
+}
