@@ -328,6 +328,15 @@ TEST(Sections, PolygonAndUnion) {
   EXPECT_NEAR(compute_properties(m).area, 6, 1e-10);
   EXPECT_GT(min_jacobian(m), 0);
   EXPECT_NEAR(edge_stats(m).boundary_chord, 14, 1e-9);
+  // The same outline clockwise: OpenCASCADE orients the face along −z and gmsh's cells follow it;
+  // they must come out counter-clockwise all the same, for every order.
+  OutlinePart cw = l;
+  std::reverse(cw.polygon.begin(), cw.polygon.end());
+  for (int p = 1; p <= 3; ++p) {
+    SectionMesh r = mesh_outlines({cw}, {}, 0.5, p, false);
+    EXPECT_GT(min_jacobian(r), 0) << "order " << p;
+    EXPECT_NEAR(compute_properties(r).area, 6, 1e-10);
+  }
 
   OutlinePart flange{"flange", {{-2, 2}, {2, 2}, {2, 2.5}, {-2, 2.5}}}, web{"web", {{-0.25, 0}, {0.25, 0}, {0.25, 2}, {-0.25, 2}}};
   SectionMesh u = mesh_outlines({flange, web}, {{"all", {"flange", "web"}}}, 0.25, 2, false);
@@ -367,6 +376,23 @@ TEST(Sections, ImportGeoWithPhysicalGroups) {
     }
   web_area = compute_properties(web).area;
   EXPECT_NEAR(web_area, 16, 1e-9);
+}
+
+// Requirement: a BREP file (no physical groups) imports as one part under default_part, and a .geo
+// that Merges it names the parts; both give the T of t_section.geo (area 56).
+TEST(Sections, ImportBrepDirectlyAndThroughGeo) {
+  ImportOptions o;
+  o.order = 1;
+  o.default_part = "tee";
+  SectionMesh m = import_section(test::source_path("share/sections/t_section.brep"), o);
+  EXPECT_EQ(m.part_names, (std::vector<std::string>{"tee"}));
+  EXPECT_NEAR(compute_properties(m).area, 56, 1e-9);
+  EXPECT_EQ(duplicate_nodes(m, 1e-9), 0);
+  SectionMesh named = import_section(test::source_path("share/sections/t_section_parts.geo"), ImportOptions{});
+  EXPECT_EQ(named.part_names, (std::vector<std::string>{"flange", "web"}));
+  const SectionProperties q = compute_properties(named);
+  EXPECT_NEAR(q.area, 56, 1e-9);
+  EXPECT_NEAR(q.centroid[1], (40 * 9 + 16 * 4) / 56.0, 1e-9);
 }
 
 template <class F>
