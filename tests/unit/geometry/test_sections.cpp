@@ -522,18 +522,31 @@ TEST(SectionPlugin, ErrorsAreLocated) {
 }
 
 // Requirement: `peribeam section SCENE -o DIR` prints every section's properties and writes
-// DIR/section_<name>.vtu with the mesh's nodes and cells.
+// DIR/section_<name>.vtu with the mesh's nodes and cells (VTK biquadratic quads for L9, Lagrange
+// quadrilaterals for L16). The gallery share/scenes/sections_demo.yaml must validate.
 TEST(SectionCommand, PrintsPropertiesAndWritesVtu) {
   const auto dir = test::temp_dir("section_cmd");
-  const auto r = test::run_peribeam("section " + test::source_path("share/scenes/sections_demo.yaml").string() + " -o " + dir.string());
+  const auto scene = test::write_text(dir / "s.yaml", R"(
+sections:
+  ibeam: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47}
+  bar: {type: rectangle, width: 2, height: 1, mesh: {element: L16, divisions: {x: 2, z: 1}}}
+)");
+  const auto r = test::run_peribeam("section " + scene.string() + " -o " + (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("ibeam"), std::string::npos);
-  EXPECT_NE(r.out.find("369"), std::string::npos) << r.out;
-  const VtuGrid g = read_vtu(dir / "section_ibeam.vtu");
+  EXPECT_NE(r.out.find("area 369 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Ixx 136478.75 "), std::string::npos) << r.out;
+  const VtuGrid g = read_vtu(dir / "out" / "section_ibeam.vtu");
   EXPECT_EQ(g.points.size(), 3u * 87u);
   EXPECT_EQ(g.cells.size(), 14u);
   ASSERT_FALSE(g.cell_types.empty());
   EXPECT_EQ(g.cell_types[0], VtuCell::biquadratic_quad);
+  const VtuGrid b = read_vtu(dir / "out" / "section_bar.vtu");
+  ASSERT_EQ(b.cells.size(), 2u);
+  EXPECT_EQ(b.cell_types[0], VtuCell::lagrange_quadrilateral);
+  EXPECT_EQ(b.cells[0].size(), 16u);
+  Kernel kernel = test::make_kernel();
+  EXPECT_EQ(kernel.load(test::source_path("share/scenes/sections_demo.yaml"), {})->sections.size(), 11u);
 }
 
 }  // namespace
