@@ -15,6 +15,7 @@ struct SolveStats {
   std::size_t unknowns = 0;
   std::size_t matrix_nnz = 0;   ///< stored nonzeros of the matrix handed in
   double residual = 0;          ///< ‖A x − b‖ / ‖b‖ (0 when b = 0 and x = 0)
+  double backward_error = 0;    ///< ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞): what a stable direct solver keeps near ε
   double factor_seconds = 0;    ///< analysis + factorization (or preconditioner set-up)
   double solve_seconds = 0;     ///< triangular solves (or iterations)
   double factor_nnz = 0;        ///< nonzeros of the factor(s); 0 for CG
@@ -25,8 +26,10 @@ struct SolveStats {
 /// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.
 enum class Storage { upper, full };
 
-/// A sparse linear solver. Fails with NumericalError on singular / indefinite matrices and when
-/// the relative residual exceeds tolerance().
+/// A sparse linear solver. Fails with NumericalError on singular / indefinite matrices and when the
+/// accuracy check fails: direct solvers check the normwise backward error (the relative residual
+/// ‖Ax−b‖/‖b‖ of an ill-conditioned but sound system is ≈ ε·cond and says little), CG checks the
+/// relative residual it iterated on.
 class LinearSolver : public SceneObject {
  public:
   /// Solves A x = b. `a` is symmetric stored as its upper triangle (Storage::upper) or general.
@@ -34,14 +37,16 @@ class LinearSolver : public SceneObject {
                            Eigen::VectorXd& x) = 0;
   /// True when the method handles symmetric indefinite (saddle-point) systems.
   virtual bool handles_indefinite() const = 0;
-  /// Largest accepted relative residual.
+  /// Largest accepted backward error (direct solvers) or relative residual (CG).
   double tolerance() const { return tolerance_; }
+  /// "backward_error" or "relative_residual": what tolerance() bounds.
+  virtual const char* tolerance_kind() const { return "backward_error"; }
   void set_tolerance(double t) { tolerance_ = t; }
   /// Name used in results.json.
   virtual std::string kind() const = 0;
 
  private:
-  double tolerance_ = 1e-8;
+  double tolerance_ = 1e-10;
 };
 
 /// CHOLMOD supernodal Cholesky (symmetric positive definite).
@@ -54,6 +59,8 @@ std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, 
 
 /// Full symmetric matrix from its upper triangle.
 SparseMatrix symmetric_full(const SparseMatrix& upper);
+/// ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞), the normwise backward error (0 for x = b = 0).
+double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b);
 /// ‖A x − b‖ / ‖b‖ for the given storage (returns ‖A x‖ when b = 0).
 double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
                          const Eigen::VectorXd& b);

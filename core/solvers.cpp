@@ -27,10 +27,36 @@ std::string sci(double v) {
   return o.str();
 }
 
-void check_residual(const LinearSolver& s, SolveStats& st) {
-  if (!(st.residual <= s.tolerance()))
-    throw NumericalError(st.solver + ": relative residual " + sci(st.residual) + " exceeds the tolerance " +
-                         sci(s.tolerance()) + " (ill-conditioned or singular system)");
+void check_accuracy(const LinearSolver& s, const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
+                    const Eigen::VectorXd& b, SolveStats& st) {
+  st.backward_error = backward_error(a, storage, x, b);
+  const bool by_residual = std::string(s.tolerance_kind()) == "relative_residual";
+  const double value = by_residual ? st.residual : st.backward_error;
+  if (!(value <= s.tolerance()))
+    throw NumericalError(st.solver + ": " + (by_residual ? "relative residual " : "backward error ") + sci(value) +
+                         " exceeds the tolerance " + sci(s.tolerance()) + " (relative residual " + sci(st.residual) +
+                         "; singular or extremely ill-conditioned system)");
+}
+
+/// Iterative refinement x += A⁻¹(b − A x) with the existing factor, while the residual is above the
+/// tolerance (at most 3 steps). Slender beams are ill-conditioned (cond ~ (L/h)⁴): one step
+/// recovers a backward-stable residual at the cost of a triangular solve. Returns the residual.
+template <class Solve>
+double refine(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x, Solve&& solve,
+              const LinearSolver& s, SolveStats& st) {
+  double res = relative_residual(a, storage, x, b);
+  // Refine while it pays: stop once the backward error is at round-off level or stalls.
+  for (int step = 0; step < 3 && backward_error(a, storage, x, b) > 1e-14; ++step) {
+    Eigen::VectorXd r = b - (storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
+                                                        : Eigen::VectorXd(a * x));
+    Eigen::VectorXd x2 = x + solve(r);
+    const double res2 = relative_residual(a, storage, x2, b);
+    if (!(res2 < res)) break;
+    x = x2;
+    res = res2;
+    ++st.iterations;
+  }
+  return res;
 }
 
 /// Views an Eigen column-compressed matrix as a cholmod_sparse (no copy).
@@ -120,22 +146,25 @@ class CholmodSolver : public LinearSolver {
     st.factor_mib = static_cast<double>(c.memory_usage) / (1024.0 * 1024.0);
 
     auto t1 = Clock::now();
-    cholmod_dense bd{};
-    bd.nrow = b.size();
-    bd.ncol = 1;
-    bd.nzmax = b.size();
-    bd.d = b.size();
-    bd.x = const_cast<double*>(b.data());
-    bd.xtype = CHOLMOD_REAL;
-    bd.dtype = CHOLMOD_DOUBLE;
-    cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, guard.l, &bd, &c);
-    if (!xd) throw NumericalError("cholmod: solve failed");
-    x = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), b.size());
-    cholmod_l_free_dense(&xd, &c);
+    auto solve_with_factor = [&](const Eigen::VectorXd& rhs) {
+      cholmod_dense bd{};
+      bd.nrow = rhs.size();
+      bd.ncol = 1;
+      bd.nzmax = rhs.size();
+      bd.d = rhs.size();
+      bd.x = const_cast<double*>(rhs.data());
+      bd.xtype = CHOLMOD_REAL;
+      bd.dtype = CHOLMOD_DOUBLE;
+      cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, guard.l, &bd, &c);
+      if (!xd) throw NumericalError("cholmod: solve failed");
+      Eigen::VectorXd out = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), rhs.size());
+      cholmod_l_free_dense(&xd, &c);
+      return out;
+    };
+    x = solve_with_factor(b);
+    st.residual = refine(a, Storage::upper, b, x, solve_with_factor, *this, st);
     st.solve_seconds = seconds_since(t1);
-    st.residual = relative_residual(a, Storage::upper, x, b);
-    if (storage == Storage::full) st.residual = relative_residual(a, Storage::full, x, b);
-    check_residual(*this, st);
+    check_accuracy(*this, a, Storage::upper, x, b, st);
     return st;
   }
 
@@ -189,12 +218,16 @@ class UmfpackSolver : public LinearSolver {
     st.factor_nnz = info[UMFPACK_LNZ] + info[UMFPACK_UNZ];
     st.factor_mib = info[UMFPACK_NUMERIC_SIZE] * info[UMFPACK_SIZE_OF_UNIT] / (1024.0 * 1024.0);
     auto t1 = Clock::now();
-    x.resize(n);
-    status = umfpack_dl_solve(UMFPACK_A, ap, ai, ax, x.data(), b.data(), numeric, control, info);
-    if (status != UMFPACK_OK) throw NumericalError("umfpack: solve failed (status " + std::to_string(status) + ")");
+    auto solve_with_factor = [&](const Eigen::VectorXd& rhs) {
+      Eigen::VectorXd out(n);
+      const int s2 = umfpack_dl_solve(UMFPACK_A, ap, ai, ax, out.data(), rhs.data(), numeric, control, info);
+      if (s2 != UMFPACK_OK) throw NumericalError("umfpack: solve failed (status " + std::to_string(s2) + ")");
+      return out;
+    };
+    x = solve_with_factor(b);
+    st.residual = refine(a, Storage::full, b, x, solve_with_factor, *this, st);
     st.solve_seconds = seconds_since(t1);
-    st.residual = relative_residual(a, Storage::full, x, b);
-    check_residual(*this, st);
+    check_accuracy(*this, a, Storage::full, x, b, st);
     return st;
   }
 
@@ -206,10 +239,11 @@ class CgSolver : public LinearSolver {
   CgSolver(std::string preconditioner, double rel_tol, long max_iter)
       : preconditioner_(std::move(preconditioner)), rel_tol_(rel_tol), max_iter_(max_iter) {
     // The residual check must accept what the iteration was asked to reach.
-    set_tolerance(std::max(tolerance(), 10 * rel_tol_));
+    set_tolerance(10 * rel_tol_);
   }
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cg"; }
+  const char* tolerance_kind() const override { return "relative_residual"; }
 
   template <class Cg>
   void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {
@@ -259,7 +293,7 @@ class CgSolver : public LinearSolver {
       st.factor_mib = static_cast<double>(a->rows()) * 8 / (1024.0 * 1024.0);
     }
     st.residual = relative_residual(*a, Storage::upper, x, b);
-    check_residual(*this, st);
+    check_accuracy(*this, *a, Storage::upper, x, b, st);
     return st;
   }
 
@@ -270,6 +304,30 @@ class CgSolver : public LinearSolver {
 };
 
 }  // namespace
+
+double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  Eigen::VectorXd colsum = Eigen::VectorXd::Zero(a.cols());
+  for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(a, c); it; ++it) {
+      colsum[c] += std::abs(it.value());
+      if (storage == Storage::upper && it.row() != c) colsum[it.row()] += std::abs(it.value());
+    }
+  // For a full matrix the ∞-norm is the largest row sum; symmetric ones equal their column sums.
+  double norm_a = 0;
+  if (storage == Storage::full) {
+    Eigen::VectorXd rowsum = Eigen::VectorXd::Zero(a.rows());
+    for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(a, c); it; ++it) rowsum[it.row()] += std::abs(it.value());
+    norm_a = rowsum.size() ? rowsum.maxCoeff() : 0.0;
+  } else {
+    norm_a = colsum.size() ? colsum.maxCoeff() : 0.0;
+  }
+  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
+                                                : Eigen::VectorXd(a * x);
+  r -= b;
+  const double den = norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+  return den > 0 ? r.lpNorm<Eigen::Infinity>() / den : 0.0;
+}
 
 SparseMatrix symmetric_full(const SparseMatrix& upper) {
   SparseMatrix full = upper.selfadjointView<Eigen::Upper>();

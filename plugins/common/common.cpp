@@ -112,7 +112,8 @@ class PointForce : public Load {
 };
 
 void add_tolerance(Schema& s) {
-  s.optional("residual_tolerance", ParamType::real, 1e-8, "largest accepted relative residual ‖Ax−b‖/‖b‖")
+  s.optional("tolerance", ParamType::real, 1e-10,
+             "largest accepted normwise backward error ‖Ax−b‖∞/(‖A‖∞‖x‖∞+‖b‖∞) (the relative residual is reported too)")
       .in_range(0.0, 1.0, true);
 }
 
@@ -168,7 +169,7 @@ void register_plugin(Registry& reg) {
                                "CHOLMOD supernodal Cholesky (SPD; couplings by elimination) — the default", s,
                                [](const ParamSet& p, BuildContext&) {
                                  auto out = std::shared_ptr<LinearSolver>(make_cholmod_solver());
-                                 out->set_tolerance(p.real("residual_tolerance"));
+                                 out->set_tolerance(p.real("tolerance"));
                                  return out;
                                });
   }
@@ -181,23 +182,21 @@ void register_plugin(Registry& reg) {
     reg.add_type<LinearSolver>(Kind::solver, "umfpack", "UMFPACK sparse LU (general and saddle-point systems)", s,
                                [](const ParamSet& p, BuildContext&) {
                                  auto out = std::shared_ptr<LinearSolver>(make_umfpack_solver());
-                                 out->set_tolerance(p.real("residual_tolerance"));
+                                 out->set_tolerance(p.real("tolerance"));
                                  return out;
                                });
   }
   {
     Schema s;
     s.optional("preconditioner", ParamType::choice, std::string("jacobi"), "preconditioner").choices = {"jacobi", "ichol"};
-    s.optional("tolerance", ParamType::real, 1e-10, "relative residual at which the iteration stops")
+    s.optional("tolerance", ParamType::real, 1e-10,
+               "relative residual ‖Ax−b‖/‖b‖ at which the iteration stops (10× this is accepted)")
         .in_range(0.0, 1.0, true, true);
     s.optional("max_iterations", ParamType::integer, 0L, "iteration limit (0 = 10 × unknowns)").in_range(0.0, std::nullopt);
-    add_tolerance(s);
     reg.add_type<LinearSolver>(Kind::solver, "cg", "preconditioned conjugate gradients (SPD, memory-lean)", s,
                                [](const ParamSet& p, BuildContext&) {
-                                 auto out = std::shared_ptr<LinearSolver>(make_cg_solver(
+                                 return std::shared_ptr<LinearSolver>(make_cg_solver(
                                      p.string("preconditioner"), p.real("tolerance"), p.integer("max_iterations")));
-                                 out->set_tolerance(std::max(out->tolerance(), p.real("residual_tolerance")));
-                                 return out;
                                });
   }
 }

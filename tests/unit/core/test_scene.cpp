@@ -149,5 +149,5 @@ TEST(Scene, ResolvedSceneParsesBackIdentically) {
   Scene b = parse_scene(y1, "resolved.yaml", {}, k.registry());
   EXPECT_EQ(resolved_yaml(b), y1);
   EXPECT_EQ(b.bodies[0].integer("springs"), 7);
-  EXPECT_NE(y1.find("residual_tolerance: 1e-08"), std::string::npos) << y1;  // defaults written out
+  EXPECT_NE(y1.find("tolerance: 1e-10"), std::string::npos) << y1;  // defaults written out
 }

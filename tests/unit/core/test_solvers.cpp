@@ -63,7 +63,9 @@ TEST_P(SpdSolve, SolvesLaplacianAndReportsResidual) {
   Eigen::VectorXd x;
   SolveStats st = solver->solve(a, Storage::upper, b, x);
   EXPECT_LT((x - x_true).norm() / x_true.norm(), GetParam().accuracy);
-  EXPECT_LE(st.residual, solver->tolerance());
+  EXPECT_LE(std::string(solver->tolerance_kind()) == "relative_residual" ? st.residual : st.backward_error,
+            solver->tolerance());
+  EXPECT_LT(st.backward_error, 1e-12);
   EXPECT_NEAR(st.residual, (full * x - b).norm() / b.norm(), 1e-14);
   EXPECT_EQ(st.unknowns, 900u);
   EXPECT_GT(st.factor_mib, 0.0);
