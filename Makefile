@@ -3,7 +3,7 @@
 #   make test   installs what is missing, builds, runs every test (ctest: unit, verification, regression)
 BUILD ?= build
 JOBS ?= $(shell nproc)
-DEMO_SCENE ?= share/scenes/spring_chain.yaml
+DEMO_SCENE ?= share/scenes/ibeam_l9.yaml
 DEMO_OUT ?= results/demo
 
 .PHONY: all deps configure build demo test bench clean

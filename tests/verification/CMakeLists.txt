@@ -1,3 +1,3 @@
 # Physics against closed forms and independent solvers; one line per suite.
 peribeam_test(verification_core verification core/test_spring_chain.cpp)
-peribeam_test(verification_cuf_beam verification cuf_beam/test_beam_theory.cpp)
+peribeam_test(verification_cuf_beam verification cuf_beam/test_beam_theory.cpp cuf_beam/test_ibeam.cpp)
