@@ -122,25 +122,34 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
       const std::size_t nn = elem_ptr_[e + 1] - elem_ptr_[e];
       for (std::size_t b = 0; b < nn; ++b) {
         const std::size_t gb = nodes[b];
+        long cols[3];
+        long ref = -1;
         for (int cb = 0; cb < 3; ++cb) {
-          const long col = dofs_.equation(3 * gb + cb);
-          if (col < 0) continue;
-          const SparseIndex* first = inner + outer[col];
-          const SparseIndex* last = inner + outer[col + 1];
-          for (std::size_t a = 0; a < nn; ++a) {
-            const std::size_t ga = nodes[a];
-            if (ga > gb) continue;
-            // Rows of node ga in this column are consecutive: find the first, then step.
-            long first_row = -1;
-            for (int ca = 0; ca < 3 && first_row < 0; ++ca) first_row = dofs_.equation(3 * ga + ca);
-            if (first_row < 0) continue;
-            const SparseIndex* pos = std::lower_bound(first, last, first_row);
+          cols[cb] = dofs_.equation(3 * gb + cb);
+          if (ref < 0 && cols[cb] >= 0) ref = cols[cb];
+        }
+        if (ref < 0) continue;
+        // The rows of a node ga <= gb sit at the same offset in each of gb's three columns (the rows
+        // above the diagonal node are identical, and the diagonal node comes last): one search serves all.
+        const SparseIndex* first = inner + outer[ref];
+        const SparseIndex* last = inner + outer[ref + 1];
+        for (std::size_t a = 0; a < nn; ++a) {
+          const std::size_t ga = nodes[a];
+          if (ga > gb) continue;
+          long first_row = -1;
+          for (int ca = 0; ca < 3 && first_row < 0; ++ca) first_row = dofs_.equation(3 * ga + ca);
+          if (first_row < 0) continue;
+          const SparseIndex rel = std::lower_bound(first, last, first_row) - first;
+          for (int cb = 0; cb < 3; ++cb) {
+            const long col = cols[cb];
+            if (col < 0) continue;
+            SparseIndex pos = outer[col] + rel;
             for (int ca = 0; ca < 3; ++ca) {
               if (ga == gb && ca > cb) break;
               if (dofs_.equation(3 * ga + ca) < 0) continue;
               const double v = ke(3 * a + ca, 3 * b + cb);
 #pragma omp atomic
-              values[pos - inner] += v;
+              values[pos] += v;
               ++pos;
             }
           }

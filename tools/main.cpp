@@ -9,6 +9,7 @@
 #include "core/build_context.hpp"
 #include "core/error.hpp"
 #include "core/kernel.hpp"
+#include "core/particle_set.hpp"
 #include "geometry/section_mesh.hpp"
 #include "plugins/builtin.hpp"
 #include "tools/vtu_writer.hpp"
@@ -21,6 +22,7 @@ usage:
   peribeam run SCENE [-o DIR] [--set PATH=VALUE]... [-q|-v] [--no-progress]
   peribeam check SCENE [--set PATH=VALUE]...
   peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
+  peribeam voxelize SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam plugins
   peribeam describe TYPE
   peribeam version
@@ -31,6 +33,8 @@ commands:
             (DIR defaults to results/<scene name>)
   check     parse and validate a scene without solving it
   section   mesh the scene's cross-sections; print their properties and write DIR/section_<name>.vtu
+  voxelize  build the scene's particle (PD) bodies; print particle and bond counts and write
+            DIR/particles_<name>.vtu (particles as vertex cells with volume and family size)
   plugins   list every registered type by kind
   describe  print the parameters of a type (defaults, units, ranges, docs)
   version   print the version
@@ -202,6 +206,57 @@ int section_command(const Args& a, peribeam::Kernel& kernel) {
   return 0;
 }
 
+int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
+  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam voxelize SCENE [-o DIR]");
+  const std::filesystem::path file = a.positional[0];
+  auto scene = kernel.load(file, a.overrides);
+  const std::filesystem::path dir =
+      a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
+  peribeam::BuildContext ctx;
+  ctx.scene_dir = scene->file.parent_path();
+  ctx.verbosity = a.verbosity;
+  auto make = [&](peribeam::Kind kind, const peribeam::ParamSet& p) {
+    const peribeam::TypeInfo* info = kernel.registry().find(kind, p.type);
+    if (!info) p.fail("", std::string("unknown ") + peribeam::to_string(kind) + " type '" + p.type + "'");
+    auto obj = info->factory(p, ctx);
+    obj->set_name(p.name);
+    return obj;
+  };
+  for (const auto& p : scene->materials)
+    ctx.materials[p.name] = std::dynamic_pointer_cast<peribeam::Material>(make(peribeam::Kind::material, p));
+  for (const auto& p : scene->sections)
+    ctx.sections[p.name] = std::dynamic_pointer_cast<peribeam::Section>(make(peribeam::Kind::section, p));
+  std::size_t written = 0;
+  for (const auto& p : scene->bodies) {
+    auto body = std::dynamic_pointer_cast<peribeam::Body>(make(peribeam::Kind::body, p));
+    ctx.bodies[p.name] = body;
+    const auto* ps = dynamic_cast<const peribeam::ParticleSet*>(body.get());
+    if (!ps) continue;
+    const auto x = ps->particle_positions();
+    nlohmann::json facts;
+    body->describe(facts);
+    if (a.verbosity > 0)
+      std::printf("body %s (%s): %zu particles, %zu bonds, spacing %.6g, horizon %.6g\n", p.name.c_str(), p.type.c_str(),
+                  x.size(), facts.value("bonds", std::size_t(0)), ps->particle_spacing(), facts.value("horizon", 0.0));
+    peribeam::VtuGrid g;
+    for (const auto& q : x) g.points.insert(g.points.end(), {q[0], q[1], q[2]});
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      g.cell_types.push_back(peribeam::VtuCell::vertex);
+      g.cells.push_back({static_cast<long>(k)});
+    }
+    const auto v = ps->particle_volumes();
+    g.point_data.push_back({"volume", 1, std::vector<double>(v.begin(), v.end())});
+    for (auto& [name, values] : ps->particle_fields()) g.point_data.push_back({name, 1, std::move(values)});
+    std::filesystem::create_directories(dir);
+    const auto out = dir / ("particles_" + p.name + ".vtu");
+    peribeam::write_vtu(out, g);
+    ++written;
+    if (a.verbosity > 0) std::printf("  wrote %s\n", out.string().c_str());
+  }
+  if (written == 0) throw peribeam::InputError(file.string() + ": the scene defines no particle (PD) bodies");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,6 +280,7 @@ int main(int argc, char** argv) {
     if (a.command == "run") return run(a, kernel, false);
     if (a.command == "check") return run(a, kernel, true);
     if (a.command == "section") return section_command(a, kernel);
+    if (a.command == "voxelize") return voxelize_command(a, kernel);
     throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
   } catch (const peribeam::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

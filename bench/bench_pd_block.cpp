@@ -1,0 +1,146 @@
+// Benchmark (issue 4, Performance): the PD block of the seed-like I-beam — the whole section of
+// DESIGN §8 over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
+// Prints the neighbour search, pattern + fill (assembly), CHOLMOD and CG solve times and peak memory.
+// Usage: bench_pd_block [--no-direct] [--no-cg] [--layers N] [--horizon-factor F]
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "core/assembly.hpp"
+#include "core/dof_map.hpp"
+#include "core/files.hpp"
+#include "core/linear_solver.hpp"
+#include "geometry/particle_grid.hpp"
+#include "plugins/osb_pd/pd_body.hpp"
+
+using namespace peribeam;
+
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+/// Process CPU time (all threads): on a shared machine wall time alone does not tell the cost.
+double cpu() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
+SectionMesh i_section() {
+  SectionMesh m;
+  m.order = 1;
+  m.part_names = {"bottom_flange", "web", "top_flange"};
+  auto rect = [&](double x0, double x1, double z0, double z1, int part) {
+    const int b = static_cast<int>(m.nodes.size());
+    m.nodes.emplace_back(x0, z0);
+    m.nodes.emplace_back(x1, z0);
+    m.nodes.emplace_back(x0, z1);
+    m.nodes.emplace_back(x1, z1);
+    m.cells.push_back({b, b + 1, b + 2, b + 3});
+    m.cell_part.push_back(part);
+  };
+  rect(-20.5, 20.5, -23.5, -20.5, 0);
+  rect(-1.5, 1.5, -20.5, 20.5, 1);
+  rect(-20.5, 20.5, 20.5, 23.5, 2);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool direct = true, cg = true;
+  int layers = 201;
+  double factor = 2.0;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-direct")) direct = false;
+    else if (!std::strcmp(argv[i], "--no-cg")) cg = false;
+    else if (!std::strcmp(argv[i], "--layers") && i + 1 < argc) layers = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--horizon-factor") && i + 1 < argc) factor = std::atof(argv[++i]);
+  }
+  double t = now();
+  ParticleGrid grid = grid_in_extruded_section({1.0, std::nullopt}, i_section(), {}, 399.5, 399.5 + layers);
+  const double t_grid = now() - t;
+  pd::PdOptions o;
+  o.youngs_modulus = 75000;
+  o.poisson_ratio = 0.2;
+  o.horizon = factor;
+  t = now();
+  const double c0 = cpu();
+  pd::PdBody body("pd_block", std::move(grid), o);
+  const double t_body = now() - t, c_body = cpu() - c0;
+  std::printf("particles %zu, dofs %zu, bonds %zu, horizon %.3g mm (δ/Δx = %.3g)\n", body.node_count(), body.dof_count(),
+              body.families().bond_count() / 2, o.horizon, factor);
+  std::printf("voxelize (extruded section)   %8.3f s\n", t_grid);
+  std::printf("neighbour search              %8.3f s wall (body set-up incl. weighted volumes %.3f s wall, %.3f s cpu)\n",
+              body.neighbour_search_seconds(), t_body, c_body);
+  std::printf("load average at start: %s\n", [] {
+    static char buf[64] = "?";
+    if (FILE* fp = std::fopen("/proc/loadavg", "r")) {
+      if (!std::fgets(buf, sizeof buf, fp)) buf[0] = 0;
+      std::fclose(fp);
+    }
+    return buf;
+  }());
+
+  // Clamp the first two layers (one horizon), pull the last layer down by 30 N.
+  DofMap dofs({&body});
+  Region clamp;
+  clamp.bounds[1] = {399.5, 401.5};
+  for (std::size_t d : body.dofs_in(clamp, {true, true, true})) dofs.fix(body, d, 0.0);
+  dofs.finalize();
+  Region tip;
+  tip.bounds[1] = {398.5 + layers, 399.5 + layers};
+  const auto tip_ids = body.particles_in(tip, 1e-9);
+  Eigen::VectorXd f_all = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.total_dofs()));
+  for (std::size_t p : tip_ids) f_all[static_cast<Eigen::Index>(3 * p + 2)] = -30.0 / double(tip_ids.size());
+
+  SystemAssembler asm_(dofs);
+  t = now();
+  double c = cpu();
+  asm_.build_pattern();
+  const double t_pattern = now() - t, c_pattern = cpu() - c;
+  Eigen::VectorXd f(static_cast<Eigen::Index>(dofs.free_count()));
+  for (std::size_t e = 0; e < dofs.free_count(); ++e) f[static_cast<Eigen::Index>(e)] = f_all[static_cast<Eigen::Index>(dofs.global_of_equation(long(e)))];
+  t = now();
+  c = cpu();
+  asm_.fill(f);
+  const double t_fill = now() - t, c_fill = cpu() - c;
+  const SparseMatrix& k = asm_.matrix();
+  std::printf("assembly: pattern             %8.3f s wall, %8.3f s cpu (upper-triangle nonzeros %ld, %.0f MiB)\n", t_pattern,
+              c_pattern, long(k.nonZeros()), double(k.nonZeros()) * 16.0 / 1048576.0);
+  std::printf("assembly: fill                %8.3f s wall, %8.3f s cpu\n", t_fill, c_fill);
+  std::printf("assembly: total               %8.3f s wall, %8.3f s cpu\n", t_pattern + t_fill, c_pattern + c_fill);
+  std::printf("peak memory after assembly    %8.0f MiB\n", peak_rss_mib());
+  double tip_uz = 0;
+  auto report = [&](const char* name, const SolveStats& st, const Eigen::VectorXd& x) {
+    double uz = 0;
+    for (std::size_t p : tip_ids) {
+      const long eq = dofs.equation(3 * p + 2);
+      uz += eq >= 0 ? x[eq] : 0.0;
+    }
+    uz /= double(tip_ids.size());
+    tip_uz = uz;
+    std::printf("%-8s factor/setup %8.3f s, solve %8.3f s, total %8.3f s, residual %.2e, iterations %ld, factor %.0f MiB, mean tip u_z %.6e mm\n",
+                name, st.factor_seconds, st.solve_seconds, st.factor_seconds + st.solve_seconds, st.residual, st.iterations,
+                st.factor_mib, uz);
+    std::printf("peak memory                   %8.0f MiB\n", peak_rss_mib());
+  };
+  if (direct) {
+    auto s = make_cholmod_solver();
+    Eigen::VectorXd x;
+    SolveStats st = s->solve(k, Storage::upper, f, x);
+    report("cholmod", st, x);
+  }
+  if (cg) {
+    for (const char* pc : {"jacobi", "ichol"}) {
+      auto s = make_cg_solver(pc, 1e-8, 0);
+      s->set_tolerance(1e-7);
+      Eigen::VectorXd x;
+      try {
+        SolveStats st = s->solve(k, Storage::upper, f, x);
+        report((std::string("cg/") + pc).c_str(), st, x);
+      } catch (const std::exception& e) {
+        std::printf("cg/%s failed: %s\n", pc, e.what());
+      }
+    }
+  }
+  (void)tip_uz;
+  return 0;
+}
