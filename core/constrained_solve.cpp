@@ -65,7 +65,17 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
                          " is both constrained and used as a master");
 
   Eigen::VectorXd u_free(n);
-  const SparseMatrix k_full = rows.empty() ? SparseMatrix() : symmetric_full(k);
+  // Full rows of K for the slave dofs (few: the interface), read from the upper triangle in one
+  // pass; they give λ and the elimination's corrections without ever forming the full K.
+  const std::size_t ns = rows.size();
+  std::vector<std::vector<std::pair<long, double>>> k_rows(ns);
+  if (ns)
+    for (Eigen::Index col = 0; col < k.outerSize(); ++col)
+      for (SparseMatrix::InnerIterator it(k, col); it; ++it) {
+        const long i = it.row(), j = col;
+        if (slave_row[i] >= 0) k_rows[slave_row[i]].emplace_back(j, it.value());
+        if (i != j && slave_row[j] >= 0) k_rows[slave_row[j]].emplace_back(i, it.value());
+      }
   if (rows.empty()) {
     std::vector<std::size_t> map(n);
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
@@ -75,7 +85,8 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
       rethrow_located(e, dofs, map);
     }
   } else if (method == ConstraintMethod::eliminate) {
-    // u_free = T u_red + c.
+    // Unknowns split into slaves S and the rest R; u_S = W u_R + c. Then
+    //   K_red = K_RR + Wᵀ K_SR + K_RS W + Wᵀ K_SS W,  f_red = f_R − K_RS c + Wᵀ (f_S − K_SS c).
     std::vector<long> red(n, -1);
     std::vector<std::size_t> red_to_global;
     long nr = 0;
@@ -84,32 +95,70 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
         red[e] = nr++;
         red_to_global.push_back(dofs.global_of_equation(static_cast<long>(e)));
       }
-    std::vector<Triplet> t;
-    t.reserve(n);
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
-    for (std::size_t e = 0; e < n; ++e)
-      if (red[e] >= 0) t.emplace_back(e, red[e], 1.0);
-    for (const auto& r : rows) {
-      for (const auto& [m, w] : r.masters) t.emplace_back(r.slave, red[m], w);
-      c[r.slave] = r.g;
+    // K_RR: the upper triangle without slave rows and columns (order-preserving renumbering).
+    SparseMatrix krr(nr, nr);
+    {
+      std::vector<SparseIndex> outer(nr + 1, 0);
+      for (Eigen::Index col = 0; col < k.outerSize(); ++col) {
+        if (red[col] < 0) continue;
+        SparseIndex cnt = 0;
+        for (SparseMatrix::InnerIterator it(k, col); it; ++it) cnt += red[it.row()] >= 0;
+        outer[red[col] + 1] = cnt;
+      }
+      for (long c = 0; c < nr; ++c) outer[c + 1] += outer[c];
+      krr.makeCompressed();
+      krr.resizeNonZeros(outer[nr]);
+      std::copy(outer.begin(), outer.end(), krr.outerIndexPtr());
+      for (Eigen::Index col = 0; col < k.outerSize(); ++col) {
+        if (red[col] < 0) continue;
+        SparseIndex p = outer[red[col]];
+        for (SparseMatrix::InnerIterator it(k, col); it; ++it)
+          if (red[it.row()] >= 0) {
+            krr.innerIndexPtr()[p] = red[it.row()];
+            krr.valuePtr()[p++] = it.value();
+          }
+      }
     }
-    SparseMatrix tm(n, nr);
-    tm.setFromTriplets(t.begin(), t.end());
-    SparseMatrix tt = tm.transpose();
-    SparseMatrix kr_full = tt * k_full * tm;
-    SparseMatrix kr = kr_full.triangularView<Eigen::Upper>();
-    Eigen::VectorXd fr = tt * (f - k_full * c);
+    std::vector<Triplet> tw, tsr, tss;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(ns);
+    for (std::size_t i = 0; i < ns; ++i) {
+      for (const auto& [m, w] : rows[i].masters) tw.emplace_back(i, red[m], w);
+      c[i] = rows[i].g;
+      for (const auto& [j, v] : k_rows[i]) {
+        if (slave_row[j] >= 0) tss.emplace_back(i, slave_row[j], v);
+        else tsr.emplace_back(i, red[j], v);
+      }
+    }
+    SparseMatrix w(ns, nr), ksr(ns, nr), kss(ns, ns);
+    w.setFromTriplets(tw.begin(), tw.end());
+    ksr.setFromTriplets(tsr.begin(), tsr.end());
+    kss.setFromTriplets(tss.begin(), tss.end());
+    const SparseMatrix wt = w.transpose();
+    const SparseMatrix wk = wt * ksr;
+    const SparseMatrix corr = SparseMatrix(wk + SparseMatrix(wk.transpose())) + SparseMatrix(wt * (kss * w));
+    SparseMatrix kr = krr + SparseMatrix(corr.triangularView<Eigen::Upper>());
+    krr = SparseMatrix();
+    Eigen::VectorXd fs(ns), fr(nr);
+    for (std::size_t i = 0; i < ns; ++i) fs[i] = f[rows[i].slave];
+    for (std::size_t e = 0; e < n; ++e)
+      if (red[e] >= 0) fr[red[e]] = f[e];
+    fr -= SparseMatrix(ksr.transpose()) * c;
+    fr += wt * (fs - kss * c);
     Eigen::VectorXd ur;
     try {
       out.stats = solver.solve(kr, Storage::upper, fr, ur);
     } catch (const SingularMatrixError& e) {
       rethrow_located(e, dofs, red_to_global);
     }
-    u_free = tm * ur + c;
+    const Eigen::VectorXd us = w * ur + c;
+    for (std::size_t e = 0; e < n; ++e)
+      if (red[e] >= 0) u_free[e] = ur[red[e]];
+    for (std::size_t i = 0; i < ns; ++i) u_free[rows[i].slave] = us[i];
   } else {
     if (!solver.handles_indefinite())
       throw InputError("solver '" + solver.kind() +
                        "' cannot solve the saddle-point system; use umfpack or constraints: eliminate");
+    const SparseMatrix k_full = symmetric_full(k);
     const std::size_t m = rows.size();
     std::vector<Triplet> t;
     t.reserve(k_full.nonZeros() + 4 * m);
@@ -143,11 +192,12 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   for (std::size_t e = 0; e < n; ++e) out.u[dofs.global_of_equation(static_cast<long>(e))] = u_free[e];
   if (!rows.empty()) {
     // λ from the slave rows of K u + Bᵀ λ = f (the slave appears in its own row of B only).
-    Eigen::VectorXd ku = k_full * u_free;
     out.lambda.resize(rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
-      out.lambda[i] = f[r.slave] - ku[r.slave];
+      double ku = 0;
+      for (const auto& [j, v] : k_rows[i]) ku += v * u_free[j];
+      out.lambda[i] = f[r.slave] - ku;
       double viol = u_free[r.slave] - r.g;
       for (const auto& [mm, w] : r.masters) viol -= w * u_free[mm];
       out.constraint_violation = std::max(out.constraint_violation, std::abs(viol));

@@ -2,6 +2,7 @@
 
 #include "plugins/common/common.hpp"
 #include "plugins/cuf_beam/cuf_beam.hpp"
+#include "plugins/lm_coupler/lm_coupler.hpp"
 #include "plugins/sections/sections.hpp"
 #include "plugins/spring_chain/spring_chain.hpp"
 #include "plugins/osb_pd/osb_pd.hpp"
@@ -20,6 +21,7 @@ constexpr BuiltinPlugin kBuiltins[] = {
     {"sections", sections::register_plugin},
     {"cuf_beam", cuf::register_plugin},
     {"osb_pd", osb_pd::register_plugin},
+    {"lm_coupler", lm_coupler::register_plugin},
 };
 }  // namespace
 

@@ -1,0 +1,2 @@
+add_library(peribeam_lm_coupler STATIC lm_coupler.cpp)
+target_link_libraries(peribeam_lm_coupler PUBLIC peribeam_core)
