@@ -49,8 +49,9 @@ class LinearSolver : public SceneObject {
   double tolerance_ = 1e-10;
 };
 
-/// CHOLMOD supernodal Cholesky (symmetric positive definite).
-std::unique_ptr<LinearSolver> make_cholmod_solver();
+/// CHOLMOD supernodal Cholesky (symmetric positive definite). ordering: "auto" (CHOLMOD's choice:
+/// AMD, METIS when AMD fills in badly), "amd", "metis" or "nesdis" (CHOLMOD's nested dissection).
+std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering = "auto");
 /// UMFPACK LU (any nonsingular matrix).
 std::unique_ptr<LinearSolver> make_umfpack_solver();
 /// Conjugate gradients with a Jacobi ("jacobi") or incomplete Cholesky ("ichol") preconditioner.

@@ -79,6 +79,7 @@ cholmod_sparse view(const SparseMatrix& a, int stype) {
 
 class CholmodSolver : public LinearSolver {
  public:
+  explicit CholmodSolver(std::string ordering) : ordering_(std::move(ordering)) {}
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cholmod"; }
 
@@ -97,6 +98,12 @@ class CholmodSolver : public LinearSolver {
     cholmod_common c;
     cholmod_l_start(&c);
     c.supernodal = CHOLMOD_SUPERNODAL;
+    if (ordering_ != "auto") {
+      // One ordering only; nested dissection pays on 3D particle grids (less fill than AMD).
+      c.nmethods = 1;
+      c.method[0].ordering = ordering_ == "amd" ? CHOLMOD_AMD : ordering_ == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
+      c.postorder = 1;
+    }
     c.print = 0;
     c.error_handler = nullptr;
     struct Finish {
@@ -169,6 +176,7 @@ class CholmodSolver : public LinearSolver {
   }
 
   double singular_rcond_ = 1e-15;
+  std::string ordering_;
 };
 
 class UmfpackSolver : public LinearSolver {
@@ -344,7 +352,9 @@ double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::Ve
   return nb > 0 ? r.norm() / nb : r.norm();
 }
 
-std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering) {
+  return std::make_unique<CholmodSolver>(ordering);
+}
 std::unique_ptr<LinearSolver> make_umfpack_solver() { return std::make_unique<UmfpackSolver>(); }
 std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
                                              long max_iterations) {

@@ -8,6 +8,7 @@
 
 #include "core/build_context.hpp"
 #include "core/error.hpp"
+#include "tools/table.hpp"
 #include "core/kernel.hpp"
 #include "core/particle_set.hpp"
 #include "geometry/section_mesh.hpp"
@@ -23,6 +24,7 @@ usage:
   peribeam check SCENE [--set PATH=VALUE]...
   peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam voxelize SCENE [-o DIR] [--set PATH=VALUE]...
+  peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]
   peribeam plugins
   peribeam describe TYPE
   peribeam version
@@ -35,6 +37,9 @@ commands:
   section   mesh the scene's cross-sections; print their properties and write DIR/section_<name>.vtu
   voxelize  build the scene's particle (PD) bodies; print particle and bond counts and write
             DIR/particles_<name>.vtu (particles as vertex cells with volume and family size)
+  table     compare runs: model, FE DOFs, PD DOFs, −u_z at probes A and B (Markdown on stdout;
+            --csv FILE also writes CSV; --reference FILE puts reference values beside them, e.g.
+            share/reference/seed_table.json, keyed by scene name)
   plugins   list every registered type by kind
   describe  print the parameters of a type (defaults, units, ranges, docs)
   version   print the version
@@ -55,6 +60,7 @@ struct Args {
   std::vector<std::string> positional;
   std::vector<peribeam::Override> overrides;
   std::string out_dir;
+  std::string reference, csv;
   int verbosity = 1;
   bool progress = true;
 };
@@ -74,6 +80,8 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--no-progress") a.progress = false;
     else if (s == "-o" || s == "--output") a.out_dir = need_value(s);
     else if (s.rfind("--output=", 0) == 0) a.out_dir = s.substr(9);
+    else if (s == "--reference") a.reference = need_value(s);
+    else if (s == "--csv") a.csv = need_value(s);
     else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
     else if (s.rfind("--set=", 0) == 0) a.overrides.push_back(peribeam::parse_override(s.substr(6)));
     else if (!s.empty() && s[0] == '-') throw peribeam::InputError("unknown option '" + s + "' (see peribeam --help)");
@@ -280,6 +288,15 @@ int main(int argc, char** argv) {
     if (a.command == "run") return run(a, kernel, false);
     if (a.command == "check") return run(a, kernel, true);
     if (a.command == "section") return section_command(a, kernel);
+    if (a.command == "table") {
+      if (a.positional.empty()) throw peribeam::InputError("usage: peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]");
+      peribeam::TableOptions t;
+      for (const auto& d : a.positional) t.runs.emplace_back(d);
+      t.reference = a.reference;
+      t.csv = a.csv;
+      std::fputs(peribeam::make_table(t).c_str(), stdout);
+      return 0;
+    }
     if (a.command == "voxelize") return voxelize_command(a, kernel);
     throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
   } catch (const peribeam::InputError& e) {

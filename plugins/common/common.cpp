@@ -165,10 +165,13 @@ void register_plugin(Registry& reg) {
   {
     Schema s;
     add_tolerance(s);
+    s.optional("ordering", ParamType::choice, std::string("auto"),
+               "fill-reducing ordering: auto (AMD, METIS when AMD fills in badly), amd, metis, nesdis")
+        .choices = {"auto", "amd", "metis", "nesdis"};
     reg.add_type<LinearSolver>(Kind::solver, "cholmod",
                                "CHOLMOD supernodal Cholesky (SPD; couplings by elimination) — the default", s,
                                [](const ParamSet& p, BuildContext&) {
-                                 auto out = std::shared_ptr<LinearSolver>(make_cholmod_solver());
+                                 auto out = std::shared_ptr<LinearSolver>(make_cholmod_solver(p.string("ordering")));
                                  out->set_tolerance(p.real("tolerance"));
                                  return out;
                                });
