@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 DEMO_SCENE ?= share/scenes/ibeam_l9.yaml
 DEMO_OUT ?= results/demo
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench clean seed-table
 
 all: build
 
@@ -28,3 +28,13 @@ test: build
 
 clean:
 	rm -rf $(BUILD)
+
+# The seed's table (DESIGN.md §8): FE-only TE-1 and L9, coupled TE1-PD and L9-PD, as Markdown and
+# CSV with the seed paper's values beside ours. The coupled runs take ~2 min and ~8 GB each.
+SEED_OUT ?= results/seed
+seed-table: build
+	@for s in ibeam_te1 ibeam_l9 ibeam_te1_pd ibeam_l9_pd; do \
+	  $(BUILD)/tools/peribeam run share/scenes/$$s.yaml -o $(SEED_OUT)/$$s || exit $$?; done
+	$(BUILD)/tools/peribeam table $(SEED_OUT)/ibeam_te1 $(SEED_OUT)/ibeam_l9 $(SEED_OUT)/ibeam_te1_pd $(SEED_OUT)/ibeam_l9_pd \
+	  --reference share/reference/seed_table.json --csv $(SEED_OUT)/seed_table.csv | tee $(SEED_OUT)/seed_table.md
+	@echo "table: $(SEED_OUT)/seed_table.md and $(SEED_OUT)/seed_table.csv"

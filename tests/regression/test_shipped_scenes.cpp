@@ -43,3 +43,28 @@ TEST(Regression, SpringChainSceneResultsJson) {
           << name << " component " << c;
   std::filesystem::remove_all(dir);
 }
+
+TEST(Regression, BeamScenesProbeValues) {
+  // Stored values (tests/regression/expected/beam_scenes.json) of displacement components larger
+  // than 1e-9 of the scene's largest, to a relative 1e-6: solver round-off passes, model changes fail.
+  const auto expected = read_json(test::source_path("tests/regression/expected/beam_scenes.json"));
+  for (const auto& [scene, values] : expected["scenes"].items()) {
+    auto dir = test::temp_dir("regr_beam");
+    auto r = test::run_peribeam("run -q '" + test::source_path("share/scenes/" + scene + ".yaml").string() + "' -o '" +
+                                (dir / "out").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << scene << ": " << r.err;
+    const auto j = read_json(dir / "out" / "results.json");
+    EXPECT_EQ(j["dofs"]["total"], values["dofs"]) << scene;
+    double scale = 0;
+    for (const auto& [name, p] : values["probes"].items())
+      for (int c = 0; c < 3; ++c) scale = std::max(scale, std::abs(p["displacement"][c].get<double>()));
+    for (const auto& [name, p] : values["probes"].items())
+      for (int c = 0; c < 3; ++c) {
+        const double want = p["displacement"][c].get<double>();
+        const double got = j["probes"][name]["displacement"][c].get<double>();
+        if (std::abs(want) < 1e-9 * scale) continue;
+        EXPECT_NEAR(got, want, 1e-6 * std::abs(want)) << scene << " probe " << name << " component " << c;
+      }
+    std::filesystem::remove_all(dir);
+  }
+}
