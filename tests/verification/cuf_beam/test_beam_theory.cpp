@@ -145,3 +145,13 @@ TEST(BeamTheory, ShearLockingOfSlenderB2AndItsCure) {
   EXPECT_LT(-probe(full, "tip", 2), 0.5 * eb);                      // locked
   EXPECT_NEAR(-probe(cured, "tip", 2) / eb, 1.0, 0.01);            // cured, 1 %
 }
+
+TEST(BeamTheory, UniformLineLoadMatchesClosedForm) {
+  // q along the whole slender cantilever: w(L) = q L⁴/(8 E I) (+ shear q L²/(2 κ G A), ~1e-4 here).
+  const double q = 0.01, i = 1.0 / 12, g = kE / (2 * (1 + kNu)), kappa = 10 * (1 + kNu) / (12 + 11 * kNu);
+  const double expected = q * std::pow(kL, 4) / (8 * kE * i) + q * kL * kL / (2 * kappa * g);
+  auto r = run_scene(kCantilever, {{"bodies.beam.axis.elements", "40"},
+                                   {"loads.0", "{type: line_load, body: beam, at: [0, 0], from: 0, to: 100, force_per_length: [0, 0, -0.01]}"}});
+  EXPECT_NEAR(-probe(r, "tip", 2) / expected, 1.0, 0.005);  // 0.5 %
+  EXPECT_NEAR(r["loads"]["applied_force"][2].get<double>(), -q * kL, 1e-12);
+}
