@@ -8,6 +8,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/output_mesh.hpp"
 #include "core/registry.hpp"
 #include "core/types.hpp"
 
@@ -67,6 +68,10 @@ class Body : public SceneObject {
   /// body-local dof d that a constraint fixes or a coupling ties. Throws NumericalError naming the
   /// nodes that could still move freely (e.g. a PD piece cut loose by a crack). Default: no check.
   virtual void check_support(const std::vector<bool>& held) const {}
+  /// The solid shown in .vtu files and figures, with `axial_cells` cells per element along an axis
+  /// where that applies (core/output_mesh.hpp). Default: empty (the body is shown another way, e.g.
+  /// a ParticleSet as points, or not at all).
+  virtual OutputMesh output_mesh(int axial_cells) const { return {}; }
 };
 
 }  // namespace peribeam

@@ -13,6 +13,7 @@
 #include "core/particle_set.hpp"
 #include "geometry/section_mesh.hpp"
 #include "plugins/builtin.hpp"
+#include "tools/outputs.hpp"
 #include "tools/vtu_writer.hpp"
 
 namespace {
@@ -25,6 +26,7 @@ usage:
   peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam voxelize SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]
+  peribeam render RESULT_DIR... [-o DIR]
   peribeam plugins
   peribeam describe TYPE
   peribeam version
@@ -40,6 +42,9 @@ commands:
   table     compare runs: model, FE DOFs, PD DOFs, −u_z at probes A and B (Markdown on stdout;
             --csv FILE also writes CSV; --reference FILE puts reference values beside them, e.g.
             share/reference/seed_table.json, keyed by scene name)
+  render    redraw a run's figures (its scene's `figure` outputs, or a deformed view) from the
+            .vtu/.csv files it wrote, into DIR (default: the result folder); with several folders,
+            also DIR/line_compare_u_z.png, u_z along the axis with one curve per run
   plugins   list every registered type by kind
   describe  print the parameters of a type (defaults, units, ranges, docs)
   version   print the version
@@ -280,6 +285,7 @@ int main(int argc, char** argv) {
     }
     peribeam::Kernel kernel;
     peribeam::register_builtin_plugins(kernel.registry());
+    peribeam::register_outputs(kernel.registry());
     if (a.command == "plugins") return list_plugins(kernel.registry());
     if (a.command == "describe") {
       if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam describe TYPE");
@@ -298,6 +304,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (a.command == "voxelize") return voxelize_command(a, kernel);
+    if (a.command == "render") {
+      if (a.positional.empty()) throw peribeam::InputError("usage: peribeam render RESULT_DIR... [-o DIR]");
+      std::vector<std::filesystem::path> dirs(a.positional.begin(), a.positional.end());
+      const std::filesystem::path out = a.out_dir.empty() ? dirs.front() : std::filesystem::path(a.out_dir);
+      for (const auto& f : peribeam::render_results(kernel, dirs, out))
+        if (a.verbosity > 0) std::printf("wrote %s\n", f.string().c_str());
+      return 0;
+    }
     throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
   } catch (const peribeam::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -309,6 +309,64 @@ std::vector<std::size_t> CufBeam::dofs_in(const Region& region, std::array<bool,
   return out;
 }
 
+OutputMesh CufBeam::output_mesh(int axial_cells) const {
+  OutputMesh out;
+  const SectionMesh& m = *mesh_;
+  const bool quadratic = m.order == 2;
+  const int a_cells = std::max(axial_cells, 1);
+  const int per_element = quadratic ? 2 * a_cells : a_cells;  // axial point intervals per element
+  const double le = (opt_.to - opt_.from) / opt_.elements;
+  const std::size_t axial_points = static_cast<std::size_t>(opt_.elements) * per_element + 1;
+  std::vector<long> id(m.nodes.size() * axial_points, -1);
+  // A point is shared by every cell that meets it, so the solid is conforming where the beam is.
+  auto point = [&](int node, int a) {
+    long& k = id[static_cast<std::size_t>(node) * axial_points + a];
+    if (k < 0) {
+      k = static_cast<long>(out.points.size());
+      out.points.emplace_back(m.nodes[node][0], opt_.from + a * le / per_element, m.nodes[node][1]);
+    }
+    return k;
+  };
+  // Reference axes (r, s, t) = (ξ, axial, η) map to (x, y, z) with a positive Jacobian, since the
+  // section cells are counter-clockwise in (x, z).
+  static constexpr int quad_order[27][3] = {
+      {0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 2}, {2, 0, 2}, {2, 2, 2}, {0, 2, 2},  // corners
+      {1, 0, 0}, {2, 1, 0}, {1, 2, 0}, {0, 1, 0}, {1, 0, 2}, {2, 1, 2}, {1, 2, 2}, {0, 1, 2},  // edges
+      {0, 0, 1}, {2, 0, 1}, {2, 2, 1}, {0, 2, 1},
+      {0, 1, 1}, {2, 1, 1}, {1, 0, 1}, {1, 2, 1}, {1, 1, 0}, {1, 1, 2},  // faces −r, +r, −s, +s, −t, +t
+      {1, 1, 1}};
+  static constexpr int lin_order[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                          {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  const int n1 = m.order + 1;
+  for (int e = 0; e < opt_.elements; ++e)
+    for (int c : active_[e]) {
+      const auto& cell = m.cells[c];
+      if (quadratic) {
+        for (int ac = 0; ac < a_cells; ++ac) {
+          std::vector<long> ids(27);
+          for (int q = 0; q < 27; ++q)
+            ids[q] = point(cell[quad_order[q][0] + 3 * quad_order[q][2]], e * per_element + 2 * ac + quad_order[q][1]);
+          out.cell_types.push_back(OutputMesh::triquadratic_hexahedron);
+          out.cells.push_back(std::move(ids));
+        }
+        continue;
+      }
+      for (int j = 0; j < m.order; ++j)
+        for (int i = 0; i < m.order; ++i)
+          for (int k = 0; k < per_element; ++k) {
+            std::vector<long> ids(8);
+            for (int q = 0; q < 8; ++q)
+              ids[q] = point(cell[(i + lin_order[q][0]) + n1 * (j + lin_order[q][2])], e * per_element + k + lin_order[q][1]);
+            out.cell_types.push_back(OutputMesh::hexahedron);
+            out.cells.push_back(std::move(ids));
+          }
+    }
+  const SectionProperties props = compute_properties(m);
+  for (int i = 0; i <= opt_.elements * opt_.element_order; ++i)
+    out.axis.emplace_back(props.centroid[0], node_y(i), props.centroid[1]);
+  return out;
+}
+
 void CufBeam::describe(nlohmann::json& out) const {
   static const char* elem[] = {"", "B2", "B3", "B4"};
   static const char* cell[] = {"", "L4", "L9", "L16"};

@@ -51,6 +51,10 @@ class CufBeam : public Body {
   std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;
   Sample sample(const Vec3& x, std::span<const double> u) const override;
   void describe(nlohmann::json& out) const override;
+  /// Section cells × axial cells of every kept element: L9 sections give triquadratic hexahedra
+  /// (27 points, one per section node × 3 axial points), other orders linear hexahedra on the
+  /// cells' node grids; the axis runs through the section centroid at every beam node.
+  OutputMesh output_mesh(int axial_cells) const override;
 
   /// Number of expansion terms per beam node (TE: (N+1)(N+2)/2; LE: section nodes).
   int term_count() const { return terms_; }

@@ -9,7 +9,7 @@ packages=(
   libgmsh-dev gmsh libcgal-dev libgmp-dev libmpfr-dev
   libvtk9-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth libgl1-mesa-dri
 )
 # Optional extras (the CalculiX references): PERIBEAM_EXTRA_PACKAGES="calculix-ccx".
 if [[ -n "${PERIBEAM_EXTRA_PACKAGES:-}" ]]; then

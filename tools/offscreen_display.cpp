@@ -1,0 +1,101 @@
+#include "tools/offscreen_display.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace peribeam {
+namespace {
+
+pid_t xvfb_pid = -1;
+std::once_flag started;
+
+void stop_xvfb() {
+  if (xvfb_pid <= 0) return;
+  kill(xvfb_pid, SIGTERM);
+  int status = 0;
+  waitpid(xvfb_pid, &status, 0);
+  xvfb_pid = -1;
+}
+
+void start_xvfb() {
+  int fds[2];
+  if (pipe(fds) != 0) throw InputError("cannot start Xvfb: pipe() failed");
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw InputError("cannot start Xvfb: fork() failed");
+  if (pid == 0) {
+    // Dies with peribeam even when peribeam is killed, so no Xvfb is ever left behind.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(1);
+    close(fds[0]);
+    const int devnull = open("/dev/null", O_RDWR);
+    if (devnull >= 0) dup2(devnull, 0), dup2(devnull, 1), dup2(devnull, 2);
+    const std::string fd = std::to_string(fds[1]);
+    // -displayfd: Xvfb picks a free display number itself and writes it once it accepts clients,
+    // which avoids racing other Xvfb instances for a number and polling for readiness.
+    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
+           "-noreset", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  xvfb_pid = pid;
+  std::string number;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    const int r = poll(&p, 1, 200);
+    if (r > 0) {
+      char buf[32];
+      const ssize_t n = read(fds[0], buf, sizeof buf);
+      if (n <= 0) break;  // closed: Xvfb wrote its number (or died)
+      number.append(buf, static_cast<std::size_t>(n));
+      if (number.find('\n') != std::string::npos) break;
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      xvfb_pid = -1;
+      close(fds[0]);
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        throw InputError("no display (DISPLAY is unset) and Xvfb was not found: install the Debian packages xvfb, "
+                         "xauth and libgl1-mesa-dri (tools/scripts/install_deps.sh), or set DISPLAY");
+      throw InputError("no display (DISPLAY is unset) and the private Xvfb exited at start (status " +
+                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+    }
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(20)) {
+      close(fds[0]);
+      stop_xvfb();
+      throw InputError("no display (DISPLAY is unset) and the private Xvfb did not accept connections within 20 s");
+    }
+  }
+  close(fds[0]);
+  while (!number.empty() && (number.back() == '\n' || number.back() == '\r')) number.pop_back();
+  if (number.empty()) {
+    stop_xvfb();
+    throw InputError("no display (DISPLAY is unset) and the private Xvfb reported no display number");
+  }
+  setenv("DISPLAY", (":" + number).c_str(), 1);
+  std::atexit(stop_xvfb);
+}
+
+}  // namespace
+
+void ensure_display() {
+  const char* d = std::getenv("DISPLAY");
+  if (d && *d) return;
+  std::call_once(started, start_xvfb);
+}
+
+bool private_display_running() { return xvfb_pid > 0; }
+
+}  // namespace peribeam

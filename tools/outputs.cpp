@@ -1,0 +1,560 @@
+#include "tools/outputs.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "core/build_context.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/material.hpp"
+#include "core/model.hpp"
+#include "core/particle_set.hpp"
+
+namespace peribeam {
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+/// Full 3×3 tensor (row-major) from Voigt [xx, yy, zz, xy, xz, yz]; shear_factor 1/2 turns
+/// engineering shear strain into tensor components.
+void push_tensor(std::vector<double>& out, const Vec6& v, double shear_factor) {
+  const double xy = shear_factor * v[3], xz = shear_factor * v[4], yz = shear_factor * v[5];
+  out.insert(out.end(), {v[0], xy, xz, xy, v[1], yz, xz, yz, v[2]});
+}
+
+double von_mises(const Vec6& s) {
+  return std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
+                   3 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
+}
+
+/// Isotropic stiffness of a body's material from the scene, when it has one.
+std::optional<Mat6> body_stiffness(const Scene& scene, const std::string& body) {
+  for (const auto& b : scene.bodies) {
+    if (b.name != body || !b.has("material")) continue;
+    for (const auto& m : scene.materials)
+      if (m.name == b.string("material") && m.type == "isotropic")
+        return IsotropicMaterial(m.real("youngs_modulus"), m.real("poisson_ratio")).stiffness();
+  }
+  return std::nullopt;
+}
+
+/// Nonlocal strain of every particle: F − I = (Σ_j V_j (u_j − u_i) ⊗ ξ) (Σ_j V_j ξ ⊗ ξ)⁻¹ over the
+/// neighbours within the horizon δ (the correspondence deformation gradient with ω = 1), returned
+/// in Voigt form with engineering shear. Bonds cut by pre-cracks are not known here, so the value
+/// next to a crack mixes both faces; particles with a degenerate shape tensor get NaN.
+std::vector<Vec6> nonlocal_strain(std::span<const Vec3> x, std::span<const double> vol, std::span<const double> u,
+                                  double horizon) {
+  const std::size_t n = x.size();
+  std::unordered_map<long long, std::vector<std::uint32_t>> bins;
+  auto cell = [&](const Vec3& p, int a) { return static_cast<long long>(std::floor(p[a] / horizon)); };
+  auto key = [](long long i, long long j, long long k) { return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL); };
+  for (std::size_t p = 0; p < n; ++p) bins[key(cell(x[p], 0), cell(x[p], 1), cell(x[p], 2))].push_back(static_cast<std::uint32_t>(p));
+  std::vector<Vec6> out(n);
+  const double d2 = horizon * horizon * (1 + 1e-12);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long pl = 0; pl < static_cast<long>(n); ++pl) {
+    const std::size_t p = static_cast<std::size_t>(pl);
+    Eigen::Matrix3d k = Eigen::Matrix3d::Zero(), b = Eigen::Matrix3d::Zero();
+    const Vec3 up(u[3 * p], u[3 * p + 1], u[3 * p + 2]);
+    const long long ci = cell(x[p], 0), cj = cell(x[p], 1), ck = cell(x[p], 2);
+    for (long long i = ci - 1; i <= ci + 1; ++i)
+      for (long long j = cj - 1; j <= cj + 1; ++j)
+        for (long long kk = ck - 1; kk <= ck + 1; ++kk) {
+          auto it = bins.find(key(i, j, kk));
+          if (it == bins.end()) continue;
+          for (std::uint32_t q : it->second) {
+            if (q == p) continue;
+            const Vec3 xi = x[q] - x[p];
+            if (xi.squaredNorm() > d2) continue;
+            const Vec3 eta = Vec3(u[3 * q], u[3 * q + 1], u[3 * q + 2]) - up;
+            k += vol[q] * xi * xi.transpose();
+            b += vol[q] * eta * xi.transpose();
+          }
+        }
+    Vec6 e;
+    if (std::abs(k.determinant()) < 1e-12 * std::pow(k.trace() / 3, 3)) {
+      e.setConstant(nan);
+    } else {
+      const Eigen::Matrix3d g = b * k.inverse();
+      e << g(0, 0), g(1, 1), g(2, 2), g(0, 1) + g(1, 0), g(0, 2) + g(2, 0), g(1, 2) + g(2, 1);
+    }
+    out[p] = e;
+  }
+  return out;
+}
+
+void add_magnitude(VtuGrid& g) {
+  const auto& u = g.point_data.front().values;
+  VtuArray m{"displacement_magnitude", 1, {}};
+  for (std::size_t k = 0; k + 2 < u.size(); k += 3) m.values.push_back(std::sqrt(u[k] * u[k] + u[k + 1] * u[k + 1] + u[k + 2] * u[k + 2]));
+  g.point_data.push_back(std::move(m));
+}
+
+const VtuArray* find_array(const VtuGrid& g, const std::string& name) {
+  for (const auto& a : g.point_data)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
+/// The fields a figure can show, and where they come from (array, component).
+const std::vector<std::string>& field_names() {
+  static const std::vector<std::string> f = {
+      "displacement_magnitude", "u_x", "u_y", "u_z", "von_mises", "stress_xx", "stress_yy", "stress_zz",
+      "stress_xy", "stress_xz", "stress_yz", "strain_xx", "strain_yy", "strain_zz", "strain_xy", "strain_xz",
+      "strain_yz", "family_size", "interface"};
+  return f;
+}
+
+/// Adds point array "field" holding the named field (NaN where the body lacks it).
+void add_field(VtuGrid& g, const std::string& field) {
+  const std::size_t n = g.points.size() / 3;
+  std::string array = field;
+  int comp = 0, ncomp = 1;
+  static const std::map<std::string, int> tensor = {{"xx", 0}, {"yy", 4}, {"zz", 8}, {"xy", 1}, {"xz", 2}, {"yz", 5}};
+  if (field.size() == 3 && field[0] == 'u' && field[1] == '_') array = "displacement", comp = field[2] - 'x', ncomp = 3;
+  else if (field.rfind("stress_", 0) == 0) array = "stress", comp = tensor.at(field.substr(7)), ncomp = 9;
+  else if (field.rfind("strain_", 0) == 0) array = "strain", comp = tensor.at(field.substr(7)), ncomp = 9;
+  VtuArray f{"field", 1, std::vector<double>(n, nan)};
+  if (const VtuArray* a = find_array(g, array); a && a->components == ncomp)
+    for (std::size_t k = 0; k < n; ++k) f.values[k] = a->values[k * ncomp + comp];
+  g.point_data.erase(std::remove_if(g.point_data.begin(), g.point_data.end(), [](const VtuArray& a) { return a.name == "field"; }),
+                     g.point_data.end());
+  g.point_data.push_back(std::move(f));
+}
+
+std::string field_label(const std::string& field) {
+  static const std::map<std::string, std::string> l = {
+      {"displacement_magnitude", "|u| (length)"}, {"von_mises", "von Mises stress (stress)"},
+      {"family_size", "family size"}, {"interface", "interface particle"}};
+  if (auto it = l.find(field); it != l.end()) return it->second;
+  if (field.rfind("stress_", 0) == 0) return "sigma_" + field.substr(7) + " (stress)";
+  if (field.rfind("strain_", 0) == 0) return "epsilon_" + field.substr(7);
+  return field + " (length)";
+}
+
+bool is_particles(const VtuGrid& g) {
+  return !g.cell_types.empty() && std::all_of(g.cell_types.begin(), g.cell_types.end(), [](VtuCell c) { return c == VtuCell::vertex; });
+}
+
+FigureBody to_figure_body(std::string name, VtuGrid g) {
+  FigureBody b;
+  b.name = std::move(name);
+  b.particles = is_particles(g);
+  if (const VtuArray* v = find_array(g, "volume"); b.particles && v && !v->values.empty()) b.spacing = std::cbrt(v->values[0]);
+  b.grid = std::move(g);
+  return b;
+}
+
+/// A 1-2-5 number near v.
+double nice(double v) {
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (v <= m * p * 1.5) return m * p;
+  return 10 * p;
+}
+
+/// Magnification that makes the largest displacement a tenth of the bodies' size.
+double auto_scale(const std::vector<FigureBody>& bodies) {
+  double umax = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& b : bodies) {
+    for (std::size_t k = 0; k + 2 < b.grid.points.size(); k += 3)
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], b.grid.points[k + c]), hi[c] = std::max(hi[c], b.grid.points[k + c]);
+    if (const VtuArray* m = find_array(b.grid, "displacement_magnitude"))
+      for (double v : m->values)
+        if (std::isfinite(v)) umax = std::max(umax, v);
+  }
+  if (!(umax > 0) || !(hi[0] >= lo[0])) return 1;
+  return nice(0.1 * (hi - lo).norm() / umax);
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Writes a CSV atomically.
+void write_line_csv(const std::filesystem::path& path, const AxisLine& l) {
+  std::ostringstream s;
+  s.precision(12);
+  s << "y,u_x,u_y,u_z\n";
+  for (std::size_t k = 0; k < l.y.size(); ++k) s << l.y[k] << ',' << l.ux[k] << ',' << l.uy[k] << ',' << l.uz[k] << '\n';
+  write_file_atomic(path, s.str());
+}
+
+AxisLine read_line_csv(const std::filesystem::path& path, std::string body) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path.string());
+  AxisLine l;
+  l.body = std::move(body);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    std::string v[4];
+    if (!(s >> v[0] >> v[1] >> v[2] >> v[3])) continue;
+    auto num = [](const std::string& t) { return t == "nan" || t == "-nan" ? nan : std::stod(t); };
+    l.y.push_back(num(v[0])), l.ux.push_back(num(v[1])), l.uy.push_back(num(v[2])), l.uz.push_back(num(v[3]));
+  }
+  return l;
+}
+
+/// Titles say which run a figure shows: scene file, title and the bodies' models.
+std::string run_title(const nlohmann::json& results) {
+  std::string scene = std::filesystem::path(results.value("scene", std::string())).stem().string();
+  std::string t = scene;
+  if (const std::string title = results.value("title", std::string()); !title.empty()) t += " - " + title;
+  return t;
+}
+
+class VtuOutput : public Output {
+ public:
+  explicit VtuOutput(int axial_cells) : axial_cells_(axial_cells) {}
+  std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const override {
+    std::vector<std::string> files;
+    for (std::size_t k = 0; k < run.bodies.size(); ++k) {
+      VtuGrid g = body_grid(run, k, axial_cells_);
+      if (g.points.empty()) continue;
+      const std::string f = "body_" + run.bodies[k]->name() + ".vtu";
+      write_vtu(dir / f, g);
+      files.push_back(f);
+    }
+    write_pvd(dir / "bodies.pvd", files);
+    files.push_back("bodies.pvd");
+    return files;
+  }
+
+ private:
+  int axial_cells_;
+};
+
+class AxisCsvOutput : public Output {
+ public:
+  std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const override {
+    std::vector<std::string> files;
+    for (const auto& l : axis_lines(run)) {
+      const std::string f = "line_" + l.body + ".csv";
+      write_line_csv(dir / f, l);
+      files.push_back(f);
+    }
+    return files;
+  }
+};
+
+/// A figure: deformed shape, section-plane field or line plot (see docs/outputs.md).
+class FigureOutput : public Output {
+ public:
+  explicit FigureOutput(const ParamSet& p) : p_(p) {
+    view_ = p.string("view");
+    field_ = p.string("field");
+    if (view_ == "section_stress" && !p.has("y")) p.fail("", "view section_stress needs y, the position of the plane");
+    if (view_ == "line" && field_ != "u_x" && field_ != "u_y" && field_ != "u_z")
+      p.fail("field", "a line plot shows u_x, u_y or u_z along the axis, not '" + field_ + "'");
+    style_.width = static_cast<int>(p.integer("width"));
+    style_.height = static_cast<int>(p.integer("height"));
+    const auto bg = p.vec3("background");
+    style_.background = {bg[0], bg[1], bg[2]};
+    style_.camera = p.string("camera");
+    style_.zoom = p.real("zoom");
+    if (p.has("file")) file_ = p.string("file");
+    else if (view_ == "deformed") file_ = "deformed_" + field_ + ".png";
+    else if (view_ == "section_stress") file_ = "section_" + field_ + "_y" + format_number(p.real("y")) + ".png";
+    else file_ = "line_" + field_ + ".png";
+    if (std::filesystem::path(file_).extension() != ".png") p.fail("file", "figure files are PNG: name them *.png");
+  }
+
+  std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const override {
+    std::vector<FigureBody> bodies;
+    if (view_ != "line")
+      for (std::size_t k = 0; k < run.bodies.size(); ++k) {
+        VtuGrid g = body_grid(run, k, static_cast<int>(p_.integer("axial_cells")));
+        if (!g.points.empty()) bodies.push_back(to_figure_body(run.bodies[k]->name(), std::move(g)));
+      }
+    draw(run.results, bodies, axis_lines(run), dir / file_);
+    return {file_};
+  }
+
+  /// Draws from the files of a result folder (peribeam render).
+  std::filesystem::path redraw(const std::filesystem::path& dir, const std::filesystem::path& out_dir) const {
+    const nlohmann::json results = read_results(dir);
+    std::vector<FigureBody> bodies;
+    std::vector<AxisLine> lines;
+    for (const auto& f : results.value("files", std::vector<std::string>{})) {
+      const std::filesystem::path path = dir / f;
+      if (f.rfind("body_", 0) == 0 && path.extension() == ".vtu")
+        bodies.push_back(to_figure_body(path.stem().string().substr(5), read_vtu(path)));
+      else if (f.rfind("line_", 0) == 0 && path.extension() == ".csv")
+        lines.push_back(read_line_csv(path, path.stem().string().substr(5)));
+    }
+    if (view_ != "line" && bodies.empty())
+      throw InputError(dir.string() + ": no body_*.vtu files (add {type: vtu} to the scene's outputs)");
+    if (view_ == "line" && lines.empty())
+      throw InputError(dir.string() + ": no line_*.csv files (add {type: axis_csv} to the scene's outputs)");
+    draw(results, bodies, lines, out_dir / file_);
+    return out_dir / file_;
+  }
+
+  static nlohmann::json read_results(const std::filesystem::path& dir) {
+    std::ifstream in(dir / "results.json");
+    if (!in) throw InputError(dir.string() + ": no results.json (not a result folder of peribeam run)");
+    try {
+      return nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw InputError((dir / "results.json").string() + ": " + e.what());
+    }
+  }
+
+ private:
+  void draw(const nlohmann::json& results, std::vector<FigureBody>& bodies, const std::vector<AxisLine>& lines,
+            const std::filesystem::path& png) const {
+    FigureStyle style = style_;
+    std::string title = p_.has("title") ? p_.string("title") : run_title(results);
+    if (view_ == "line") {
+      LinePlot plot;
+      plot.x_label = "y (length)";
+      plot.y_label = field_ + " (length)";
+      for (const auto& l : lines) {
+        const auto& v = field_ == "u_x" ? l.ux : field_ == "u_y" ? l.uy : l.uz;
+        plot.series.push_back({l.body, l.y, v});
+      }
+      if (plot.series.empty()) p_.fail("view", "no body has an axis for a line plot");
+      style.title = title + " - " + field_ + " along the axis";
+      render_line_plot(plot, style, png);
+      return;
+    }
+    for (auto& b : bodies) add_field(b.grid, field_);
+    if (view_ == "deformed") {
+      DeformedView v;
+      v.label = field_label(field_);
+      v.scale = p_.real("scale") > 0 ? p_.real("scale") : auto_scale(bodies);
+      v.undeformed = p_.boolean("undeformed");
+      style.title = title + " - deformed x" + format_number(v.scale);
+      render_deformed(bodies, v, style, png);
+    } else {
+      SectionView v;
+      v.label = field_label(field_);
+      v.y = p_.real("y");
+      style.title = title + " - " + field_ + " at y = " + format_number(v.y);
+      render_section(bodies, v, style, png);
+    }
+  }
+
+  ParamSet p_;
+  std::string view_, field_, file_;
+  FigureStyle style_;
+};
+
+}  // namespace
+
+VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
+  const Body& b = *run.bodies[k];
+  const Eigen::VectorXd u = run.body_displacement(b);
+  const std::span<const double> us(u.data(), static_cast<std::size_t>(u.size()));
+  VtuGrid g;
+  if (const auto* ps = dynamic_cast<const ParticleSet*>(&b)) {
+    const auto x = ps->particle_positions();
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      g.points.insert(g.points.end(), {x[p][0], x[p][1], x[p][2]});
+      g.cell_types.push_back(VtuCell::vertex);
+      g.cells.push_back({static_cast<long>(p)});
+    }
+    g.point_data.push_back({"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())});
+    add_magnitude(g);
+    const auto vol = ps->particle_volumes();
+    g.point_data.push_back({"volume", 1, std::vector<double>(vol.begin(), vol.end())});
+    for (auto& [name, values] : ps->particle_fields()) g.point_data.push_back({name, 1, std::move(values)});
+    VtuArray iface{"interface", 1, std::vector<double>(x.size(), 0.0)};
+    for (const auto& c : run.couplings)
+      for (const auto& mpc : c->constraints()) {
+        if (mpc.slave.body == &b) iface.values[mpc.slave.dof / 3] = 1;
+        for (const auto& [m, w] : mpc.masters)
+          if (m.body == &b) iface.values[m.dof / 3] = 1;
+      }
+    g.point_data.push_back(std::move(iface));
+    nlohmann::json facts;
+    b.describe(facts);
+    const double horizon = facts.value("horizon", 0.0);
+    const auto c = run.scene ? body_stiffness(*run.scene, b.name()) : std::nullopt;
+    if (horizon > 0) {
+      const auto eps = nonlocal_strain(x, vol, us, horizon);
+      VtuArray strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
+      for (const auto& e : eps) {
+        push_tensor(strain.values, e, 0.5);
+        if (c) {
+          const Vec6 s = *c * e;
+          push_tensor(stress.values, s, 1.0);
+          vm.values.push_back(von_mises(s));
+        }
+      }
+      g.point_data.push_back(std::move(strain));
+      if (c) g.point_data.push_back(std::move(stress)), g.point_data.push_back(std::move(vm));
+    }
+    return g;
+  }
+  const OutputMesh m = b.output_mesh(axial_cells);
+  if (m.points.empty()) return g;
+  VtuArray disp{"displacement", 3, {}}, strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
+  bool has_stress = true;
+  for (const auto& x : m.points) {
+    g.points.insert(g.points.end(), {x[0], x[1], x[2]});
+    const Sample s = b.sample(x, us);
+    disp.values.insert(disp.values.end(), {s.displacement[0], s.displacement[1], s.displacement[2]});
+    push_tensor(strain.values, s.strain.value_or(Vec6::Constant(nan)), 0.5);
+    push_tensor(stress.values, s.stress.value_or(Vec6::Constant(nan)), 1.0);
+    vm.values.push_back(s.stress ? von_mises(*s.stress) : nan);
+    has_stress = has_stress && s.stress.has_value();
+  }
+  for (std::size_t c = 0; c < m.cells.size(); ++c) {
+    g.cell_types.push_back(static_cast<VtuCell>(m.cell_types[c]));
+    g.cells.push_back(m.cells[c]);
+  }
+  g.point_data.push_back(std::move(disp));
+  add_magnitude(g);
+  g.point_data.push_back(std::move(strain));
+  g.point_data.push_back(std::move(stress));
+  g.point_data.push_back(std::move(vm));
+  (void)has_stress;
+  return g;
+}
+
+std::vector<AxisLine> axis_lines(const RunResult& run) {
+  std::vector<AxisLine> out;
+  for (const auto& bp : run.bodies) {
+    const Body& b = *bp;
+    if (dynamic_cast<const ParticleSet*>(&b)) continue;
+    const OutputMesh m = b.output_mesh(1);
+    if (m.axis.empty()) continue;
+    const Eigen::VectorXd u = run.body_displacement(b);
+    const std::span<const double> us(u.data(), static_cast<std::size_t>(u.size()));
+    AxisLine l;
+    l.body = b.name();
+    for (const auto& x : m.axis) {
+      l.y.push_back(x[1]);
+      const double tol = 1e-9 * (1 + x.norm());
+      if (!b.contains(x, tol)) {
+        l.ux.push_back(nan), l.uy.push_back(nan), l.uz.push_back(nan);
+        continue;
+      }
+      const Vec3 d = b.sample(x, us).displacement;
+      l.ux.push_back(d[0]), l.uy.push_back(d[1]), l.uz.push_back(d[2]);
+    }
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+void register_outputs(Registry& reg) {
+  reg.set_current_plugin("outputs");
+  auto axial = [](Schema& s) {
+    s.optional("axial_cells", ParamType::integer, 1L, "cells per beam element along the axis in the reconstructed solid")
+        .in_range(1.0, 16.0);
+  };
+  {
+    Schema s;
+    axial(s);
+    reg.add_type<Output>(Kind::output, "vtu",
+                         "ParaView files: body_<name>.vtu per body (beam solids, PD particles) and bodies.pvd", s,
+                         [](const ParamSet& p, BuildContext&) { return std::make_shared<VtuOutput>(static_cast<int>(p.integer("axial_cells"))); });
+  }
+  {
+    Schema s;
+    reg.add_type<Output>(Kind::output, "axis_csv", "line_<body>.csv: y, u_x, u_y, u_z at the section centroid along each beam",
+                         s, [](const ParamSet&, BuildContext&) { return std::make_shared<AxisCsvOutput>(); });
+  }
+  {
+    Schema s;
+    s.optional("view", ParamType::choice, std::string("deformed"),
+               "deformed (shape coloured by field), section_stress (field across the plane at y, FE and PD), "
+               "line (u along the axis)")
+        .choices = {"deformed", "section_stress", "line"};
+    s.optional("field", ParamType::choice, std::string("displacement_magnitude"), "field drawn (colour, or the line plot's u component)")
+        .choices = field_names();
+    s.optional("scale", ParamType::real, 0.0, "displacement magnification of the deformed view; 0 = auto (largest |u| a tenth of the size)")
+        .in_range(0.0, std::nullopt);
+    s.optional("undeformed", ParamType::boolean, true, "draw the undeformed shape's edges in grey (deformed view)");
+    s.add("y", ParamType::real, "position of the section plane (section_stress view)").with_unit("length");
+    s.optional("camera", ParamType::choice, std::string("iso"), "camera preset of the deformed view (the section view looks along +y)")
+        .choices = {"iso", "side", "top", "end"};
+    s.optional("zoom", ParamType::real, 1.0, "camera zoom factor (> 1 closer)").positive();
+    s.optional("width", ParamType::integer, 1280L, "image width").with_unit("pixel").in_range(16.0, 8192.0);
+    s.optional("height", ParamType::integer, 960L, "image height").with_unit("pixel").in_range(16.0, 8192.0);
+    s.optional("background", ParamType::vec3, std::vector<double>{1, 1, 1}, "background colour (RGB in [0, 1])").in_range(0.0, 1.0);
+    s.add("title", ParamType::string, "title text (default: scene name and title; the view and scale are appended)");
+    s.add("file", ParamType::string, "PNG file name in the result folder (default from view and field)");
+    axial(s);
+    reg.add_type<Output>(Kind::output, "figure", "PNG figure drawn offscreen with VTK (deformed shape, section plane, line plot)", s,
+                         [](const ParamSet& p, BuildContext&) { return std::make_shared<FigureOutput>(p); });
+  }
+}
+
+std::vector<std::filesystem::path> render_results(const Kernel& kernel, const std::vector<std::filesystem::path>& dirs,
+                                                  const std::filesystem::path& out_dir) {
+  std::vector<std::filesystem::path> written;
+  std::filesystem::create_directories(out_dir);
+  const TypeInfo* info = kernel.registry().find(Kind::output, "figure");
+  BuildContext ctx;
+  auto make = [&](const ParamSet& p) { return std::dynamic_pointer_cast<FigureOutput>(info->factory(p, ctx)); };
+  auto defaults = [&](const std::string& view, const std::string& field) {
+    ParamSet p;
+    p.type = "figure";
+    p.values["view"] = view;
+    p.values["field"] = field;
+    // Fill the schema defaults like the scene validator would.
+    for (const auto& spec : info->schema.params)
+      if (!p.values.count(spec.name) && !std::holds_alternative<std::monostate>(spec.default_value))
+        p.values[spec.name] = spec.default_value;
+    return p;
+  };
+  for (const auto& dir : dirs) {
+    std::vector<std::shared_ptr<FigureOutput>> figures;
+    const auto resolved = dir / "scene.resolved.yaml";
+    if (std::filesystem::exists(resolved)) {
+      try {
+        auto scene = kernel.load(resolved, {});
+        for (const auto& p : scene->outputs)
+          if (p.type == "figure") figures.push_back(make(p));
+      } catch (const InputError&) {
+        // The scene may name files that moved; the figures then fall back to the default view.
+      }
+    }
+    if (figures.empty()) figures.push_back(make(defaults("deformed", "displacement_magnitude")));
+    const auto target = dirs.size() == 1 ? out_dir : out_dir / dir.filename();
+    std::filesystem::create_directories(target);
+    for (const auto& f : figures) written.push_back(f->redraw(dir, target));
+  }
+  if (dirs.size() > 1) {
+    // One curve per run (and beam body): the comparison a convergence study needs.
+    LinePlot plot;
+    plot.x_label = "y (length)";
+    plot.y_label = "u_z (length)";
+    for (const auto& dir : dirs) {
+      const auto results = FigureOutput::read_results(dir);
+      for (const auto& f : results.value("files", std::vector<std::string>{}))
+        if (f.rfind("line_", 0) == 0 && std::filesystem::path(f).extension() == ".csv") {
+          AxisLine l = read_line_csv(dir / f, std::filesystem::path(f).stem().string().substr(5));
+          std::string label = results.value("title", std::string());
+          if (label.empty()) label = dir.filename().string();
+          plot.series.push_back({label + " (" + l.body + ")", l.y, l.uz});
+        }
+    }
+    if (plot.series.empty()) throw InputError("no line_*.csv files in the result folders (add {type: axis_csv} to the scenes' outputs)");
+    FigureStyle style;
+    style.title = "u_z along the axis";
+    render_line_plot(plot, style, out_dir / "line_compare_u_z.png");
+    written.push_back(out_dir / "line_compare_u_z.png");
+  }
+  return written;
+}
+
+}  // namespace peribeam
