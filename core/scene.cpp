@@ -358,18 +358,21 @@ struct Validator {
   ParamSet entry(const YAML::Node& n, Kind kind, const std::string& name, const std::string& context) {
     if (!n.IsMap()) fail(n, context + " must be a map with a 'type', got " + kind_of(n));
     map_entries(n, context);  // duplicates
-    YAML::Node t = n["type"];
+    const YAML::Node t = n["type"];
     auto names = registry.names(kind);
-    if (!t) {
-      if (kind == Kind::material && registry.find(kind, "isotropic")) t.reset(YAML::Node("isotropic"));
-      else {
-        std::string all;
-        for (const auto& k : names) all += (all.empty() ? "" : ", ") + k;
-        fail(n, context + " needs a 'type' (" + std::string(to_string(kind)) + " types: " + all + ")");
-      }
+    std::string type;
+    if (t) {
+      if (!t.IsScalar()) fail(t, "'type' must be a name");
+      type = t.Scalar();
+    } else if (kind == Kind::material && registry.find(kind, "isotropic")) {
+      type = "isotropic";  // the only material most scenes need
+    } else if (kind == Kind::solver && registry.find(kind, "cholmod")) {
+      type = "cholmod";  // so that --set solver.ordering=metis works on a scene without solver:
+    } else {
+      std::string all;
+      for (const auto& k : names) all += (all.empty() ? "" : ", ") + k;
+      fail(n, context + " needs a 'type' (" + std::string(to_string(kind)) + " types: " + all + ")");
     }
-    if (!t.IsScalar()) fail(t, "'type' must be a name");
-    const std::string type = t.Scalar();
     const TypeInfo* info = registry.find(kind, type);
     if (!info) {
       std::string near = nearest(type, names);
@@ -380,7 +383,7 @@ struct Validator {
         for (const auto& k : names) msg += " " + k;
         msg += ")";
       }
-      fail(t, msg + " ('peribeam plugins' lists every type)");
+      fail(t ? t : n, msg + " ('peribeam plugins' lists every type)");
     }
     ParamSet ps = validate(n, info->schema, context + " (" + type + ")", type);
     ps.name = name;

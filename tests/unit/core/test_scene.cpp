@@ -139,6 +139,10 @@ TEST(Scene, OverridesReplaceAndAddValues) {
   EXPECT_DOUBLE_EQ(s.loads[0].vec3("force")[2], -7.0);
   EXPECT_DOUBLE_EQ(s.materials[0].real("poisson_ratio"), 0.2);
   EXPECT_THROW(parse_scene(kBase, "s.yaml", {{"loads.3.force", "[0, 0, 1]"}}, k.registry()), InputError);
+  // A solver option set on a scene without solver: applies to the default solver.
+  Scene m = parse_scene(kBase, "s.yaml", {{"solver.ordering", "metis"}}, k.registry());
+  EXPECT_EQ(m.solver.type, "cholmod");
+  EXPECT_EQ(m.solver.string("ordering"), "metis");
   EXPECT_THROW(parse_override("no_equals_sign"), InputError);
 }
 
