@@ -6,45 +6,11 @@
 #include "core/linear_solver.hpp"
 #include "core/material.hpp"
 #include "core/model.hpp"
+#include "core/region_params.hpp"
 
 namespace peribeam::common {
 
 namespace {
-
-/// The `at:` selector shared by constraints: each of x, y, z a value or [min, max]; absent = any.
-std::shared_ptr<Schema> region_schema() {
-  auto s = std::make_shared<Schema>();
-  for (const char* axis : {"x", "y", "z"})
-    s->add(axis, ParamType::interval, std::string("coordinate ") + axis + " of the selected nodes: a value or [min, max]; absent = any")
-        .with_unit("length");
-  return s;
-}
-
-Region region_from(const ParamSet& at) {
-  Region r;
-  const char* axes[] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a)
-    if (at.has(axes[a])) {
-      auto iv = at.interval(axes[a]);
-      r.bounds[a] = {iv[0], iv[1]};
-    }
-  return r;
-}
-
-std::string region_text(const ParamSet& at) {
-  std::ostringstream o;
-  const char* axes[] = {"x", "y", "z"};
-  bool any = false;
-  for (const char* a : axes)
-    if (at.has(a)) {
-      auto iv = at.interval(a);
-      o << (any ? ", " : "") << a << " = ";
-      if (iv[0] == iv[1]) o << iv[0];
-      else o << "[" << iv[0] << ", " << iv[1] << "]";
-      any = true;
-    }
-  return any ? o.str() : "everywhere";
-}
 
 class FixConstraint : public Constraint {
  public:
@@ -62,7 +28,12 @@ class FixConstraint : public Constraint {
       auto v = p.vec3("value");
       value_ = Vec3(v[0], v[1], v[2]);
     }
-    dofs_ = body_->dofs_in(region_, comps_);
+    try {
+      dofs_ = body_->dofs_in(region_, comps_);
+    } catch (const InputError& e) {
+      if (!e.where().file.empty()) throw;
+      p.fail("at", e.message());
+    }
     if (dofs_.empty())
       p.fail("at", "the constraint selects no nodes of body '" + body_->name() + "' at " + region_text(at));
   }
@@ -133,7 +104,7 @@ void register_plugin(Registry& reg) {
     Schema s;
     s.required("body", ParamType::reference, "body whose nodes are clamped").ref_kind = "body";
     auto& at = s.add("at", ParamType::object, "where: nodes with x, y, z in the given values or ranges");
-    at.nested = region_schema();
+    at.nested = region_schema("nodes");
     at.required = true;
     reg.add_type<Constraint>(Kind::constraint, "clamp", "fixes every displacement dof of the selected nodes", s,
                              [](const ParamSet& p, BuildContext& c) { return std::make_shared<FixConstraint>(p, c, true); });
@@ -142,7 +113,7 @@ void register_plugin(Registry& reg) {
     Schema s;
     s.required("body", ParamType::reference, "body whose nodes are fixed").ref_kind = "body";
     auto& at = s.add("at", ParamType::object, "where: nodes with x, y, z in the given values or ranges");
-    at.nested = region_schema();
+    at.nested = region_schema("nodes");
     at.required = true;
     s.optional("components", ParamType::strings, std::vector<std::string>{"x", "y", "z"},
                "displacement components to prescribe (x, y, z)")

@@ -237,52 +237,48 @@ int CufBeam::element_of(double y, double x, double z, double tol) const {
 
 bool CufBeam::contains(const Vec3& x, double tol) const { return element_of(x[1], x[0], x[2], tol) >= 0; }
 
-Basis CufBeam::basis_at(const Vec3& x) const {
+CufBeam::AxialPoint CufBeam::axial_point(const Vec3& x) const {
   const double tol = 1e-9 * (1 + x.norm());
-  const int e = element_of(x[1], x[0], x[2], tol);
-  if (e < 0) throw InputError("point " + point_text(x) + " is outside beam '" + name() + "'");
-  Evaluated ev;
-  evaluate(e, x[0], x[2], tol, ev);
-  const int p = opt_.element_order;
+  AxialPoint a;
+  a.element = element_of(x[1], x[0], x[2], tol);
+  if (a.element < 0) throw InputError("point " + point_text(x) + " is outside beam '" + name() + "'");
+  evaluate(a.element, x[0], x[2], tol, a.section);
   const double le = (opt_.to - opt_.from) / opt_.elements;
-  const double xi = std::clamp(2 * (x[1] - (opt_.from + e * le)) / le - 1, -1.0, 1.0);
-  double n[16], dn[16];
-  lagrange_1d(p, xi, n, dn);
+  const double xi = std::clamp(2 * (x[1] - (opt_.from + a.element * le)) / le - 1, -1.0, 1.0);
+  lagrange_1d(opt_.element_order, xi, a.n, a.dn);
+  for (int j = 0; j <= opt_.element_order; ++j) a.dn[j] *= 2 / le;  // d/dy
+  return a;
+}
+
+Basis CufBeam::basis_at(const Vec3& x) const {
+  const AxialPoint a = axial_point(x);
+  const int p = opt_.element_order;
   Basis b;
   for (int jl = 0; jl <= p; ++jl)
-    for (std::size_t k = 0; k < ev.terms.size(); ++k) {
-      const double w = n[jl] * ev.v.f[static_cast<Eigen::Index>(k)];
+    for (std::size_t k = 0; k < a.section.terms.size(); ++k) {
+      const double w = a.n[jl] * a.section.v.f[static_cast<Eigen::Index>(k)];
       if (w == 0) continue;
-      const long node = pair_node(e * p + jl, ev.terms[k]);
+      const long node = pair_node(a.element * p + jl, a.section.terms[k]);
       for (int c = 0; c < 3; ++c) b[c].push_back({static_cast<std::size_t>(3 * node + c), w});
     }
   return b;
 }
 
 Sample CufBeam::sample(const Vec3& x, std::span<const double> u) const {
-  const double tol = 1e-9 * (1 + x.norm());
-  const int e = element_of(x[1], x[0], x[2], tol);
-  if (e < 0) throw InputError("point " + point_text(x) + " is outside beam '" + name() + "'");
-  Evaluated ev;
-  evaluate(e, x[0], x[2], tol, ev);
+  const AxialPoint a = axial_point(x);
   const int p = opt_.element_order;
-  const double le = (opt_.to - opt_.from) / opt_.elements;
-  const double xi = std::clamp(2 * (x[1] - (opt_.from + e * le)) / le - 1, -1.0, 1.0);
-  double n[16], dn[16];
-  lagrange_1d(p, xi, n, dn);
+  const ExpansionValues& v = a.section.v;
   Sample s;
   Vec6 eps = Vec6::Zero();
   const Eigen::Matrix<double, 6, 3> p0 = selector(0), p1 = selector(1), p2 = selector(2);
-  for (int jl = 0; jl <= p; ++jl) {
-    const double ny = dn[jl] * 2 / le;
-    for (std::size_t k = 0; k < ev.terms.size(); ++k) {
+  for (int jl = 0; jl <= p; ++jl)
+    for (std::size_t k = 0; k < a.section.terms.size(); ++k) {
       const Eigen::Index kk = static_cast<Eigen::Index>(k);
-      const long node = pair_node(e * p + jl, ev.terms[k]);
+      const long node = pair_node(a.element * p + jl, a.section.terms[k]);
       const Eigen::Vector3d un(u[3 * node], u[3 * node + 1], u[3 * node + 2]);
-      s.displacement += n[jl] * ev.v.f[kk] * un;
-      eps += p0 * (ev.v.fx[kk] * n[jl] * un) + p1 * (ev.v.f[kk] * ny * un) + p2 * (ev.v.fz[kk] * n[jl] * un);
+      s.displacement += a.n[jl] * v.f[kk] * un;
+      eps += p0 * (v.fx[kk] * a.n[jl] * un) + p1 * (v.f[kk] * a.dn[jl] * un) + p2 * (v.fz[kk] * a.n[jl] * un);
     }
-  }
   s.strain = eps;
   s.stress = c_ * eps;
   return s;

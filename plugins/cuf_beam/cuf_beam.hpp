@@ -82,6 +82,14 @@ class CufBeam : public Body {
     ExpansionValues v;
   };
   bool evaluate(int e, double x, double z, double tol, Evaluated& out) const;
+  /// A point located along the axis and in the section: its element, section functions, and the
+  /// element's N_j(y) and dN_j/dy. Throws InputError when x is outside the beam.
+  struct AxialPoint {
+    int element = -1;
+    Evaluated section;
+    double n[4] = {}, dn[4] = {};
+  };
+  AxialPoint axial_point(const Vec3& x) const;
   int element_of(double y, double x, double z, double tol) const;
   long pair_node(int beam_node, int term) const { return node_of_pair_[static_cast<std::size_t>(beam_node) * terms_ + term]; }
 

@@ -5,6 +5,7 @@
 #include "core/build_context.hpp"
 #include "core/model.hpp"
 #include "core/particle_set.hpp"
+#include "core/region_params.hpp"
 #include "plugins/osb_pd/pd_body.hpp"
 
 namespace peribeam::osb_pd {
@@ -185,26 +186,6 @@ Schema body_schema(bool bond_based) {
   return s;
 }
 
-/// The `at:` selector of particle loads: each of x, y, z a value or [min, max]; absent = any.
-std::shared_ptr<Schema> region_schema() {
-  auto s = std::make_shared<Schema>();
-  for (const char* axis : {"x", "y", "z"})
-    s->add(axis, ParamType::interval, std::string("coordinate ") + axis + " of the selected particles: a value or [min, max]; absent = any")
-        .with_unit("length");
-  return s;
-}
-
-Region region_from(const ParamSet& at) {
-  Region r;
-  const char* axes[] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a)
-    if (at.has(axes[a])) {
-      auto iv = at.interval(axes[a]);
-      r.bounds[a] = {iv[0], iv[1]};
-    }
-  return r;
-}
-
 /// Forces on the particles of a region: f_p = w_p·F with w_p ∝ V_p (distributed) or f_p = b·V_p (body force).
 class ParticleLoad : public Load {
  public:
@@ -237,7 +218,7 @@ Schema load_schema(bool total) {
   Schema s;
   s.required("body", ParamType::reference, "PD body the load acts on").ref_kind = "body";
   auto& at = s.add("at", ParamType::object, "particles with x, y, z in the given values or ranges");
-  at.nested = region_schema();
+  at.nested = region_schema("particles");
   at.required = true;
   if (total)
     s.required("total_force", ParamType::vec3, "total force, spread over the selected particles in proportion to their volumes")
