@@ -1,12 +1,11 @@
 # peribeam: the two commands of the README.
-#   make demo   installs what is missing, builds, runs the default scene, says where results went
+#   make demo   installs what is missing, builds, runs the seed-like I-beam as TE-1, L9, TE1-PD and
+#               L9-PD, prints the seed's table beside ours and where the figures went
 #   make test   installs what is missing, builds, runs every test (ctest: unit, verification, regression)
 BUILD ?= build
 JOBS ?= $(shell nproc)
-DEMO_SCENE ?= share/scenes/ibeam_l9.yaml
-DEMO_OUT ?= results/demo
 
-.PHONY: all deps configure build demo test bench clean seed-table
+.PHONY: all deps configure build demo run test bench clean seed-table
 
 all: build
 
@@ -19,9 +18,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
-	$(BUILD)/tools/peribeam run $(DEMO_SCENE) -o $(DEMO_OUT)
-	@echo "demo results: $(DEMO_OUT)/results.json (resolved scene: $(DEMO_OUT)/scene.resolved.yaml)"
+demo: seed-table
+	@echo "figures and ParaView files:"; for s in ibeam_l9 ibeam_l9_pd ibeam_te1_pd; do ls $(SEED_OUT)/$$s/*.png $(SEED_OUT)/$$s/bodies.pvd 2>/dev/null; done
+
+# One scene: make run SCENE=share/scenes/ibeam_l9.yaml [OUT=results/x]
+SCENE ?= share/scenes/ibeam_l9.yaml
+OUT ?= results/$(basename $(notdir $(SCENE)))
+run: build
+	$(BUILD)/tools/peribeam run $(SCENE) -o $(OUT)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

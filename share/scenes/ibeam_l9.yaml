@@ -20,3 +20,9 @@ loads:
 probes:
   A: [0, 1000, 0]
   B: [20.5, 1000, 23.5]
+outputs:
+  - {type: vtu}
+  - {type: axis_csv}
+  - {type: figure, view: deformed, field: u_z, undeformed: true}
+  - {type: figure, view: section_stress, y: 400, field: stress_yy}
+  - {type: figure, view: section_stress, y: 400, field: stress_yz}

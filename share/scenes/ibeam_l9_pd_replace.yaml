@@ -27,3 +27,9 @@ probes:
   A: {at: [0, 1000, 0], body: beam}
   B: {at: [20.5, 1000, 23.5], body: beam}
   C: {at: [0, 500, 0], body: crack_zone}
+outputs:
+  - {type: vtu}
+  - {type: axis_csv}
+  - {type: figure, view: deformed, field: u_z, undeformed: true}
+  - {type: figure, view: section_stress, y: 400, field: stress_yy}
+  - {type: figure, view: section_stress, y: 400, field: stress_yz}
