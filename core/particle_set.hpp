@@ -22,6 +22,11 @@ class ParticleSet {
   virtual double particle_spacing() const = 0;
   /// Named per-particle values for output files (e.g. family size, piece), one value per particle.
   virtual std::vector<std::pair<std::string, std::vector<double>>> particle_fields() const { return {}; }
+  /// Named per-particle values that depend on the displacements u (body-local, 3 per particle), e.g.
+  /// the dilatation θ; for output files.
+  virtual std::vector<std::pair<std::string, std::vector<double>>> particle_state_fields(std::span<const double> u) const {
+    return {};
+  }
   /// Ids of the particles whose position lies in the region grown by tol (length), ascending.
   std::vector<std::size_t> particles_in(const Region& region, double tol) const {
     std::vector<std::size_t> out;

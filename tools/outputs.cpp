@@ -374,6 +374,8 @@ VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
     const auto vol = ps->particle_volumes();
     g.point_data.push_back({"volume", 1, std::vector<double>(vol.begin(), vol.end())});
     for (auto& [name, values] : ps->particle_fields()) g.point_data.push_back({name, 1, std::move(values)});
+    for (auto& [name, values] : ps->particle_state_fields(std::span<const double>(u.data(), static_cast<std::size_t>(u.size()))))
+      g.point_data.push_back({name, 1, std::move(values)});
     VtuArray iface{"interface", 1, std::vector<double>(x.size(), 0.0)};
     for (const auto& c : run.couplings)
       for (const auto& mpc : c->constraints()) {

@@ -208,6 +208,10 @@ void PdBody::describe(nlohmann::json& out) const {
     out["surface_correction"] = {{"type", "none"}};
 }
 
+std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_state_fields(std::span<const double> u) const {
+  return {{"dilatation", dilatations(model_, u)}};
+}
+
 std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields() const {
   std::vector<double> fam(grid_.size()), piece(grid_.size());
   for (std::size_t i = 0; i < grid_.size(); ++i) {

@@ -62,6 +62,8 @@ class PdBody : public Body, public ParticleSet {
   double particle_spacing() const override { return grid_.spacing; }
   /// family_size, weighted_volume, piece (bond-connected component) of every particle.
   std::vector<std::pair<std::string, std::vector<double>>> particle_fields() const override;
+  /// dilatation θ of every particle.
+  std::vector<std::pair<std::string, std::vector<double>>> particle_state_fields(std::span<const double> u) const override;
 
   /// The kernels' view of this body (families, ω, m, correction factors).
   const Model& model() const { return model_; }

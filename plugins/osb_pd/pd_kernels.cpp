@@ -347,6 +347,23 @@ double family_energy(const Model& model, std::size_t i, std::span<const double> 
   return model.volume[i] * w;
 }
 
+std::vector<double> dilatations(const Model& model, std::span<const double> u) {
+  const std::size_t n = model.x.size();
+  std::vector<double> theta(n, 0.0);
+  if (model.bond_based) return theta;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double t = 0;
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+      double e = 0;
+      for (int a = 0; a < 3; ++a) e += b.n[a] * (u[3 * j + a] - u[3 * i + a]);
+      t += b.c * e;
+    });
+    theta[i] = t;
+  }
+  return theta;
+}
+
 void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke) {
   const Families& f = *model.families;
   const std::size_t nb = f.offset[i + 1] - f.offset[i];

@@ -95,6 +95,10 @@ CorrectionReport surface_correction(Model& model);
 /// The bond-based variant keeps only (15μ/(2 m_i)) Σ_j ω G^S β V_j e_ij².
 double family_energy(const Model& model, std::size_t i, std::span<const double> u);
 
+/// Dilatation θ_i = (3/m_i) Σ_j ω G^D r β V_j e_ij of every particle for displacements u (3n);
+/// zeros for bond-based models.
+std::vector<double> dilatations(const Model& model, std::span<const double> u);
+
 /// Hessian of family_energy(i) in the node order {i, family(i)...}: a dense 3(n_f+1) square block,
 ///   K_i = V_i [ α Σ_j s_j a_j a_jᵀ + (K_b + α q/9) g gᵀ − α (h gᵀ + g hᵀ) ],
 /// α = 15μ/m_i, s_j = ω G^S β V_j, q = Σ s_j r_j², g = Σ c_j a_j with c_j = (3/m_i) ω G^D r_j β V_j,
