@@ -15,8 +15,9 @@ using namespace peribeam;
 
 namespace {
 
-nlohmann::json run_shipped(const std::string& scene, const std::vector<Override>& overrides = {}) {
+nlohmann::json run_shipped(const std::string& scene, std::vector<Override> overrides = {}) {
   Kernel k = test::make_kernel();
+  overrides.push_back({"outputs", "[]"});  // files and figures are tested elsewhere (unit_figures)
   auto s = k.load(test::source_path("share/scenes/" + scene), overrides);
   auto dir = test::temp_dir("ibeam");
   RunOptions o;
