@@ -4,3 +4,10 @@ target_link_libraries(bench_pd_block PRIVATE peribeam_osb_pd peribeam_geometry p
 add_executable(bench_cuf_beam bench_cuf_beam.cpp)
 target_link_libraries(bench_cuf_beam PRIVATE peribeam_plugins peribeam_core)
 target_compile_definitions(bench_cuf_beam PRIVATE PERIBEAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Microbenchmarks of the hot kernels (issue 7), built only when Google Benchmark is found.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(micro_kernels micro_kernels.cpp)
+  target_link_libraries(micro_kernels PRIVATE benchmark::benchmark peribeam_cuf_beam peribeam_osb_pd peribeam_geometry
+                                              peribeam_core)
+endif()
