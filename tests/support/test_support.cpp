@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/scene.hpp"
 #include "plugins/builtin.hpp"
 
 namespace peribeam::test {
@@ -54,6 +55,30 @@ CommandResult run_peribeam(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(dir / "out");
   r.err = slurp(dir / "err");
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+RunResult run_scene_text(const Kernel& kernel, const std::string& text, const std::vector<Override>& overrides) {
+  auto dir = temp_dir("scene");
+  auto scene = std::make_shared<const Scene>(parse_scene(text, (dir / "scene.yaml").string(), overrides, kernel.registry()));
+  RunOptions o;
+  o.out_dir = dir / "out";
+  o.verbosity = 0;
+  RunResult r = kernel.run(scene, o);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+nlohmann::json run_shipped_scene(const std::string& name, std::vector<Override> overrides) {
+  Kernel k = make_kernel();
+  overrides.push_back({"outputs", "[]"});
+  auto scene = k.load(source_path("share/scenes/" + name), overrides);
+  auto dir = temp_dir("shipped");
+  RunOptions o;
+  o.out_dir = dir;
+  o.verbosity = 0;
+  auto r = k.run(scene, o).results;
   std::filesystem::remove_all(dir);
   return r;
 }

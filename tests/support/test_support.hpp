@@ -20,6 +20,11 @@ struct CommandResult {
 };
 /// Runs the built `peribeam` binary with arguments (shell-quoted by the caller), capturing output.
 CommandResult run_peribeam(const std::string& args);
+/// Runs scene text through `kernel` (outputs into a temporary folder, removed afterwards).
+RunResult run_scene_text(const Kernel& kernel, const std::string& text, const std::vector<Override>& overrides = {});
+/// Runs a shipped scene (share/scenes/NAME) with the built-in plugins and without its `outputs:`
+/// (files and figures are tested on their own); returns results.json's content.
+nlohmann::json run_shipped_scene(const std::string& name, std::vector<Override> overrides = {});
 /// Path of a file in the source tree.
 std::filesystem::path source_path(const std::string& relative);
 

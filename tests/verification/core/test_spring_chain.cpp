@@ -11,15 +11,7 @@ using namespace peribeam;
 namespace {
 
 RunResult run_text(const std::string& text, const std::vector<Override>& overrides = {}) {
-  Kernel k = test::make_kernel();
-  auto dir = test::temp_dir("verif_chain");
-  auto scene = std::make_shared<const Scene>(parse_scene(text, (dir / "s.yaml").string(), overrides, k.registry()));
-  RunOptions o;
-  o.out_dir = dir / "out";
-  o.verbosity = 0;
-  RunResult r = k.run(scene, o);
-  std::filesystem::remove_all(dir);
-  return r;
+  return test::run_scene_text(test::make_kernel(), text, overrides);
 }
 
 const char* kTied =

@@ -55,15 +55,7 @@ std::string coupled() {
 }
 
 RunResult run(const std::string& text, const std::vector<Override>& ov) {
-  Kernel k = test::make_kernel();
-  auto dir = test::temp_dir("patch");
-  auto scene = std::make_shared<const Scene>(parse_scene(text, (dir / "s.yaml").string(), ov, k.registry()));
-  RunOptions o;
-  o.out_dir = dir;
-  o.verbosity = 0;
-  RunResult r = k.run(scene, o);
-  std::filesystem::remove_all(dir);
-  return r;
+  return test::run_scene_text(test::make_kernel(), text, ov);
 }
 
 double u(const RunResult& r, const char* probe, int c) {

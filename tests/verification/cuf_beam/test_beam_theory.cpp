@@ -19,15 +19,7 @@ using namespace peribeam;
 namespace {
 
 nlohmann::json run_scene(const std::string& text, const std::vector<Override>& overrides = {}) {
-  Kernel k = test::make_test_kernel();
-  auto dir = test::temp_dir("verif_beam");
-  auto scene = std::make_shared<const Scene>(parse_scene(text, (dir / "s.yaml").string(), overrides, k.registry()));
-  RunOptions o;
-  o.out_dir = dir / "out";
-  o.verbosity = 0;
-  nlohmann::json r = k.run(scene, o).results;
-  std::filesystem::remove_all(dir);
-  return r;
+  return test::run_scene_text(test::make_test_kernel(), text, overrides).results;
 }
 
 double probe(const nlohmann::json& r, const std::string& name, int c) {

@@ -15,27 +15,15 @@ using namespace peribeam;
 
 namespace {
 
-nlohmann::json run_shipped(const std::string& scene, std::vector<Override> overrides = {}) {
-  Kernel k = test::make_kernel();
-  overrides.push_back({"outputs", "[]"});  // files and figures are tested elsewhere (unit_figures)
-  auto s = k.load(test::source_path("share/scenes/" + scene), overrides);
-  auto dir = test::temp_dir("ibeam");
-  RunOptions o;
-  o.out_dir = dir;
-  o.verbosity = 0;
-  auto r = k.run(s, o).results;
-  std::filesystem::remove_all(dir);
-  return r;
-}
 
 double uz(const nlohmann::json& r, const char* probe) { return r["probes"][probe]["displacement"][2].get<double>(); }
 
 }  // namespace
 
 TEST(IBeam, SeedDofCounts) {
-  auto te1 = run_shipped("ibeam_te1.yaml");
+  auto te1 = test::run_shipped_scene("ibeam_te1.yaml");
   EXPECT_EQ(te1["dofs"]["per_body"]["beam"], 279);
-  auto l9 = run_shipped("ibeam_l9.yaml");
+  auto l9 = test::run_shipped_scene("ibeam_l9.yaml");
   EXPECT_EQ(l9["dofs"]["per_body"]["beam"], 8091);
   EXPECT_EQ(l9["bodies"]["beam"]["section_nodes"], 87);
   EXPECT_EQ(l9["bodies"]["beam"]["section_cells"], 14);
@@ -45,7 +33,7 @@ TEST(IBeam, SeedDofCounts) {
 TEST(IBeam, LagrangeConvergesMonotonicallyUnderSectionRefinement) {
   std::vector<double> b, a;
   for (int level : {1, 2, 4}) {
-    auto r = run_shipped("ibeam_l9.yaml",
+    auto r = test::run_shipped_scene("ibeam_l9.yaml",
                          {{"sections.ibeam.mesh.divisions.flange", "[" + std::to_string(2 * level) + ", " +
                                                                         std::to_string(level) + ", " +
                                                                         std::to_string(2 * level) + "]"},
@@ -64,9 +52,9 @@ TEST(IBeam, LagrangeConvergesMonotonicallyUnderSectionRefinement) {
 
 TEST(IBeam, TaylorConvergesMonotonicallyWithOrder) {
   std::vector<double> b;
-  for (int n = 2; n <= 6; ++n) b.push_back(-uz(run_shipped("ibeam_te1.yaml", {{"bodies.beam.expansion.order", std::to_string(n)}}), "B"));
+  for (int n = 2; n <= 6; ++n) b.push_back(-uz(test::run_shipped_scene("ibeam_te1.yaml", {{"bodies.beam.expansion.order", std::to_string(n)}}), "B"));
   for (std::size_t k = 1; k < b.size(); ++k) EXPECT_GT(b[k], b[k - 1]) << "TE-" << k + 2;
   // Every TE stays below the refined LE value (TE spaces are smooth over the whole section).
-  auto le = run_shipped("ibeam_l9.yaml");
+  auto le = test::run_shipped_scene("ibeam_l9.yaml");
   EXPECT_LT(b.back(), -uz(le, "B"));
 }

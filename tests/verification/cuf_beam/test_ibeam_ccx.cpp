@@ -18,18 +18,6 @@ using namespace peribeam;
 
 namespace {
 
-nlohmann::json run_shipped(const std::string& scene, std::vector<Override> overrides = {}) {
-  Kernel k = test::make_kernel();
-  overrides.push_back({"outputs", "[]"});
-  auto s = k.load(test::source_path("share/scenes/" + scene), overrides);
-  auto dir = test::temp_dir("ibeam_ccx");
-  RunOptions o;
-  o.out_dir = dir;
-  o.verbosity = 0;
-  auto r = k.run(s, o).results;
-  std::filesystem::remove_all(dir);
-  return r;
-}
 
 double uz(const nlohmann::json& r, const char* probe) { return r["probes"][probe]["displacement"][2].get<double>(); }
 
@@ -43,7 +31,7 @@ TEST(IBeamCalculix, RefinedLagrangeWithinTwoPercentAndTaylorErrorsExplained) {
   const double a_ref = ref["best_estimate"]["A"]["uz"].get<double>();
   const double b_ref = ref["best_estimate"]["B"]["uz"].get<double>();
 
-  auto fine = run_shipped("ibeam_l9.yaml", {{"sections.ibeam.mesh.divisions.flange", "[4, 2, 4]"},
+  auto fine = test::run_shipped_scene("ibeam_l9.yaml", {{"sections.ibeam.mesh.divisions.flange", "[4, 2, 4]"},
                                             {"sections.ibeam.mesh.divisions.flange_thickness", "2"},
                                             {"sections.ibeam.mesh.divisions.web", "8"}});
   EXPECT_NEAR(uz(fine, "A") / a_ref, 1.0, 0.02);  // 2 %
@@ -52,13 +40,13 @@ TEST(IBeamCalculix, RefinedLagrangeWithinTwoPercentAndTaylorErrorsExplained) {
   std::printf("[ I-beam vs CalculiX ] model, dofs, error at A, error at B\n");
   std::printf("[ I-beam vs CalculiX ] LE fine, %ld, %+.2f %%, %+.2f %%\n", fine["dofs"]["total"].get<long>(),
               100 * (uz(fine, "A") / a_ref - 1), 100 * (uz(fine, "B") / b_ref - 1));
-  auto l9 = run_shipped("ibeam_l9.yaml");
+  auto l9 = test::run_shipped_scene("ibeam_l9.yaml");
   std::printf("[ I-beam vs CalculiX ] L9 5+5+4, %ld, %+.2f %%, %+.2f %%\n", l9["dofs"]["total"].get<long>(),
               100 * (uz(l9, "A") / a_ref - 1), 100 * (uz(l9, "B") / b_ref - 1));
   EXPECT_NEAR(uz(l9, "A") / a_ref, 1.0, 0.01);
   EXPECT_NEAR(uz(l9, "B") / b_ref, 1.0, 0.02);
   for (int n = 1; n <= 4; ++n) {
-    auto te = run_shipped("ibeam_te" + std::to_string(n) + ".yaml");
+    auto te = test::run_shipped_scene("ibeam_te" + std::to_string(n) + ".yaml");
     const double ea = uz(te, "A") / a_ref - 1, eb = uz(te, "B") / b_ref - 1;
     std::printf("[ I-beam vs CalculiX ] TE-%d, %ld, %+.2f %%, %+.2f %%\n", n, te["dofs"]["total"].get<long>(), 100 * ea,
                 100 * eb);
