@@ -170,6 +170,18 @@ Sample PdBody::sample(const Vec3& x, std::span<const double> u) const {
   Basis b = basis_at(x);
   for (int c = 0; c < 3; ++c)
     for (const auto& t : b[c]) s.displacement[c] += t.weight * u[t.dof];
+  // Strain of the particle's family (least squares), stress by the local isotropic law with the
+  // body's moduli: what a probe, a file or a stress-continuity check compares with the beam.
+  const std::size_t p = b[0].front().dof / 3;
+  Vec6 e;
+  if (family_strain(model_, p, u, e)) {
+    const double mu = model_.shear_modulus, lambda = model_.bulk_modulus - 2 * mu / 3;
+    Vec6 sig;
+    const double tr = e[0] + e[1] + e[2];
+    for (int a = 0; a < 3; ++a) sig[a] = lambda * tr + 2 * mu * e[a], sig[a + 3] = mu * e[a + 3];
+    s.strain = e;
+    s.stress = sig;
+  }
   return s;
 }
 

@@ -1,5 +1,7 @@
 #include "plugins/osb_pd/pd_kernels.hpp"
 
+#include <Eigen/Dense>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -345,6 +347,25 @@ double family_energy(const Model& model, std::size_t i, std::span<const double> 
   });
   const double w = (model.bond_based ? 0.0 : 0.5 * model.bulk_modulus * theta * theta) + 0.5 * alpha * dev;
   return model.volume[i] * w;
+}
+
+bool family_strain(const Model& model, std::size_t i, std::span<const double> u, Vec6& strain) {
+  const Families& f = *model.families;
+  Eigen::Matrix3d k = Eigen::Matrix3d::Zero(), b = Eigen::Matrix3d::Zero();
+  const Vec3 ui(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+  for (std::size_t m = f.offset[i]; m < f.offset[i + 1]; ++m) {
+    const std::size_t j = f.neighbour[m];
+    const Vec3 xi = model.x[j] - model.x[i];
+    const Vec3 eta = Vec3(u[3 * j], u[3 * j + 1], u[3 * j + 2]) - ui;
+    const double w = model.omega[m] * f.beta[m] * model.volume[j];
+    k += w * xi * xi.transpose();
+    b += w * eta * xi.transpose();
+  }
+  // A family whose bonds do not span 3D has no strain of its own.
+  if (!(std::abs(k.determinant()) > 1e-12 * std::pow(k.trace() / 3, 3))) return false;
+  const Eigen::Matrix3d g = b * k.inverse();
+  strain << g(0, 0), g(1, 1), g(2, 2), g(0, 1) + g(1, 0), g(0, 2) + g(2, 0), g(1, 2) + g(2, 1);
+  return true;
 }
 
 std::vector<double> dilatations(const Model& model, std::span<const double> u) {

@@ -95,6 +95,12 @@ CorrectionReport surface_correction(Model& model);
 /// The bond-based variant keeps only (15μ/(2 m_i)) Σ_j ω G^S β V_j e_ij².
 double family_energy(const Model& model, std::size_t i, std::span<const double> u);
 
+/// Strain of particle i's family by least squares over its bonds (the correspondence deformation
+/// gradient F − I = (Σ_j ω β V_j η ⊗ ξ)(Σ_j ω β V_j ξ ⊗ ξ)⁻¹, exact for affine fields; cut bonds are
+/// absent, so a crack does not smear it), Voigt with engineering shear. False when the family's
+/// bonds do not span 3D.
+bool family_strain(const Model& model, std::size_t i, std::span<const double> u, Vec6& strain);
+
 /// Dilatation θ_i = (3/m_i) Σ_j ω G^D r β V_j e_ij of every particle for displacements u (3n);
 /// zeros for bond-based models.
 std::vector<double> dilatations(const Model& model, std::span<const double> u);

@@ -100,3 +100,41 @@ TEST(CouplingPatch, EliminationAndSaddlePointAgree) {
   }
   EXPECT_LT(dmax, 1e-8 * lmax);
 }
+
+TEST(CouplingPatch, BlockShearResultantBalancesTheBeam) {
+  // Bending (tip shear 1 N). The beam's σyy on the interface plane y = 40 integrates to its bending
+  // moment; inside the block, the particles' stresses (least-squares strain of each family, local
+  // law) must integrate to the same moment carried across, M(y) = M_FE(40) − (y − 40)·V, and to the
+  // same shear V — equilibrium, independent of either model's stiffness. Layers within 2δ of the
+  // tied end layers are skipped: there the PD field has a boundary layer against the beam's
+  // kinematics. Asserted: the shear within 5 % (midpoint sums over 8 × 8 particles). Reported only:
+  // the moment, which comes out ~27 % low — the local law applied to the fitted strain is not the
+  // PD block's own stress, and this 8-particle-wide block is markedly stiffer than E near its faces
+  // (docs/pd.md), so its strains are smaller than the beam's for the same moment. A stress from the
+  // PD force state would restore moment equilibrium by construction; it is not implemented yet.
+  RunResult cp = run(coupled(), {{"loads.0.total_force", "[0, 0, -1]"}});
+  const Body& beam = *cp.bodies[0];
+  const Body& block = *cp.bodies[1];
+  const Eigen::VectorXd ub = cp.body_displacement(beam), up = cp.body_displacement(block);
+  const std::span<const double> sb(ub.data(), static_cast<std::size_t>(ub.size()));
+  const std::span<const double> sp(up.data(), static_cast<std::size_t>(up.size()));
+  auto resultants = [&](const Body& b, std::span<const double> u, double y) {
+    double m = 0, v = 0;
+    const double da = 0.5 * 0.5;
+    for (double x = -1.75; x <= 1.76; x += 0.5)
+      for (double z = -1.75; z <= 1.76; z += 0.5) {
+        const Sample s = b.sample(Vec3(x, y, z), u);
+        m += (*s.stress)[1] * z * da;
+        v += (*s.stress)[5] * da;
+      }
+    return std::pair{m, v};
+  };
+  const auto [m40, v40] = resultants(beam, sb, 40);
+  for (double y : {44.0, 50.0, 56.0}) {
+    const auto [m, v] = resultants(block, sp, y);
+    std::printf("[ resultants ] y = %.0f: PD M %.4f V %.4f; beam at 40: M %.4f V %.4f\n", y, m, v, m40, v40);
+    const double m_expected = m40 + (y - 40) * v40;  // dM/dy = −V with V = ∫σyz (here V < 0)
+    std::printf("[ resultants ] y = %.0f: moment ratio PD / equilibrium %.3f\n", y, m / m_expected);
+    EXPECT_NEAR(v / v40, 1.0, 0.05) << "y = " << y;
+  }
+}
