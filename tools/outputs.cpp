@@ -36,62 +36,6 @@ double von_mises(const Vec6& s) {
                    3 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
 }
 
-/// Isotropic stiffness of a body's material from the scene, when it has one.
-std::optional<Mat6> body_stiffness(const Scene& scene, const std::string& body) {
-  for (const auto& b : scene.bodies) {
-    if (b.name != body || !b.has("material")) continue;
-    for (const auto& m : scene.materials)
-      if (m.name == b.string("material") && m.type == "isotropic")
-        return IsotropicMaterial(m.real("youngs_modulus"), m.real("poisson_ratio")).stiffness();
-  }
-  return std::nullopt;
-}
-
-/// Nonlocal strain of every particle: F − I = (Σ_j V_j (u_j − u_i) ⊗ ξ) (Σ_j V_j ξ ⊗ ξ)⁻¹ over the
-/// neighbours within the horizon δ (the correspondence deformation gradient with ω = 1), returned
-/// in Voigt form with engineering shear. Bonds cut by pre-cracks are not known here, so the value
-/// next to a crack mixes both faces; particles with a degenerate shape tensor get NaN.
-std::vector<Vec6> nonlocal_strain(std::span<const Vec3> x, std::span<const double> vol, std::span<const double> u,
-                                  double horizon) {
-  const std::size_t n = x.size();
-  std::unordered_map<long long, std::vector<std::uint32_t>> bins;
-  auto cell = [&](const Vec3& p, int a) { return static_cast<long long>(std::floor(p[a] / horizon)); };
-  auto key = [](long long i, long long j, long long k) { return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL); };
-  for (std::size_t p = 0; p < n; ++p) bins[key(cell(x[p], 0), cell(x[p], 1), cell(x[p], 2))].push_back(static_cast<std::uint32_t>(p));
-  std::vector<Vec6> out(n);
-  const double d2 = horizon * horizon * (1 + 1e-12);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (long pl = 0; pl < static_cast<long>(n); ++pl) {
-    const std::size_t p = static_cast<std::size_t>(pl);
-    Eigen::Matrix3d k = Eigen::Matrix3d::Zero(), b = Eigen::Matrix3d::Zero();
-    const Vec3 up(u[3 * p], u[3 * p + 1], u[3 * p + 2]);
-    const long long ci = cell(x[p], 0), cj = cell(x[p], 1), ck = cell(x[p], 2);
-    for (long long i = ci - 1; i <= ci + 1; ++i)
-      for (long long j = cj - 1; j <= cj + 1; ++j)
-        for (long long kk = ck - 1; kk <= ck + 1; ++kk) {
-          auto it = bins.find(key(i, j, kk));
-          if (it == bins.end()) continue;
-          for (std::uint32_t q : it->second) {
-            if (q == p) continue;
-            const Vec3 xi = x[q] - x[p];
-            if (xi.squaredNorm() > d2) continue;
-            const Vec3 eta = Vec3(u[3 * q], u[3 * q + 1], u[3 * q + 2]) - up;
-            k += vol[q] * xi * xi.transpose();
-            b += vol[q] * eta * xi.transpose();
-          }
-        }
-    Vec6 e;
-    if (std::abs(k.determinant()) < 1e-12 * std::pow(k.trace() / 3, 3)) {
-      e.setConstant(nan);
-    } else {
-      const Eigen::Matrix3d g = b * k.inverse();
-      e << g(0, 0), g(1, 1), g(2, 2), g(0, 1) + g(1, 0), g(0, 2) + g(2, 0), g(1, 2) + g(2, 1);
-    }
-    out[p] = e;
-  }
-  return out;
-}
-
 void add_magnitude(VtuGrid& g) {
   const auto& u = g.point_data.front().values;
   VtuArray m{"displacement_magnitude", 1, {}};
@@ -384,24 +328,18 @@ VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
           if (m.body == &b) iface.values[m.dof / 3] = 1;
       }
     g.point_data.push_back(std::move(iface));
-    nlohmann::json facts;
-    b.describe(facts);
-    const double horizon = facts.value("horizon", 0.0);
-    const auto c = run.scene ? body_stiffness(*run.scene, b.name()) : std::nullopt;
-    if (horizon > 0) {
-      const auto eps = nonlocal_strain(x, vol, us, horizon);
-      VtuArray strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
-      for (const auto& e : eps) {
-        push_tensor(strain.values, e, 0.5);
-        if (c) {
-          const Vec6 s = *c * e;
-          push_tensor(stress.values, s, 1.0);
-          vm.values.push_back(von_mises(s));
-        }
-      }
-      g.point_data.push_back(std::move(strain));
-      if (c) g.point_data.push_back(std::move(stress)), g.point_data.push_back(std::move(vm));
+    // Strain and stress from the body itself (Body::sample: the family's least-squares strain,
+    // with bonds cut by cracks left out), so probes, files and figures agree.
+    VtuArray strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      const Sample s = b.sample(x[p], us);
+      push_tensor(strain.values, s.strain.value_or(Vec6::Constant(nan)), 0.5);
+      push_tensor(stress.values, s.stress.value_or(Vec6::Constant(nan)), 1.0);
+      vm.values.push_back(s.stress ? von_mises(*s.stress) : nan);
     }
+    g.point_data.push_back(std::move(strain));
+    g.point_data.push_back(std::move(stress));
+    g.point_data.push_back(std::move(vm));
     return g;
   }
   const OutputMesh m = b.output_mesh(axial_cells);
