@@ -387,13 +387,32 @@ void CufBeam::describe(nlohmann::json& out) const {
 
 namespace {
 
+/// A beam load reduced once, at build time, to generalized forces on body-local dofs.
+class GeneralizedLoad : public Load {
+ public:
+  void apply(ForceSink& sink) const override {
+    for (const auto& [dof, v] : gen_) sink.add(*body_, dof, v);
+  }
+  Vec3 resultant() const override { return force_; }
+
+ protected:
+  /// The cuf_beam named by parameter `body`; InputError naming `type` when it is another body.
+  const CufBeam& beam(const ParamSet& p, BuildContext& ctx, const char* type) {
+    body_ = dynamic_cast<const CufBeam*>(&ctx.body(p, "body"));
+    if (!body_) p.fail("body", std::string(type) + " acts on cuf_beam bodies");
+    return *body_;
+  }
+  const CufBeam* body_ = nullptr;
+  Vec3 force_ = Vec3::Zero();
+  std::vector<std::pair<std::size_t, double>> gen_;
+};
+
 /// Uniform traction over a rectangular patch of a section plane y = const (the whole section when no
 /// patch is given), integrated with the body's own interpolation.
-class SurfaceTraction : public Load {
+class SurfaceTraction : public GeneralizedLoad {
  public:
   SurfaceTraction(const ParamSet& p, BuildContext& ctx) {
-    body_ = dynamic_cast<const CufBeam*>(&ctx.body(p, "body"));
-    if (!body_) p.fail("body", "surface_traction acts on cuf_beam bodies");
+    beam(p, ctx, "surface_traction");
     const double y = p.real("y");
     const SectionMesh& m = body_->mesh();
     Eigen::Vector2d lo = m.nodes[0], hi = lo;
@@ -433,7 +452,6 @@ class SurfaceTraction : public Load {
           }
       }
     if (area <= 0) p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
-    area_ = area;
     auto f = p.vec3("total_force");
     force_ = Vec3(f[0], f[1], f[2]);
     const Vec3 t = force_ / area;
@@ -441,24 +459,13 @@ class SurfaceTraction : public Load {
       for (int c = 0; c < 3; ++c)
         for (const auto& term : basis[c]) gen_.emplace_back(term.dof, term.weight * w * t[c]);
   }
-  void apply(ForceSink& sink) const override {
-    for (const auto& [dof, v] : gen_) sink.add(*body_, dof, v);
-  }
-  Vec3 resultant() const override { return force_; }
-
- private:
-  const CufBeam* body_ = nullptr;
-  Vec3 force_;
-  double area_ = 0;
-  std::vector<std::pair<std::size_t, double>> gen_;
 };
 
 /// A force per unit length along y at a section point (x, z), over [from, to].
-class LineLoad : public Load {
+class LineLoad : public GeneralizedLoad {
  public:
   LineLoad(const ParamSet& p, BuildContext& ctx) {
-    body_ = dynamic_cast<const CufBeam*>(&ctx.body(p, "body"));
-    if (!body_) p.fail("body", "line_load acts on cuf_beam bodies");
+    beam(p, ctx, "line_load");
     const auto xz = p.reals("at");
     const double y0 = p.real("from"), y1 = p.real("to");
     if (!(y1 > y0)) p.fail("to", "'to' must be greater than 'from'");
@@ -481,15 +488,6 @@ class LineLoad : public Load {
       }
     }
   }
-  void apply(ForceSink& sink) const override {
-    for (const auto& [dof, v] : gen_) sink.add(*body_, dof, v);
-  }
-  Vec3 resultant() const override { return force_; }
-
- private:
-  const CufBeam* body_ = nullptr;
-  Vec3 force_;
-  std::vector<std::pair<std::size_t, double>> gen_;
 };
 
 }  // namespace
