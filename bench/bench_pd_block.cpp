@@ -120,6 +120,9 @@ int main(int argc, char** argv) {
     std::printf("%-8s factor/setup %8.3f s, solve %8.3f s, total %8.3f s, residual %.2e, iterations %ld, factor %.0f MiB, mean tip u_z %.6e mm\n",
                 name, st.factor_seconds, st.solve_seconds, st.factor_seconds + st.solve_seconds, st.residual, st.iterations,
                 st.factor_mib, uz);
+    if (st.factor_flops > 0)
+      std::printf("         of which analysis %.3f s; factor nonzeros %.4g, %.4g Gflop (%.2f Gflop/s)\n", st.analyze_seconds,
+                  st.factor_nnz, st.factor_flops * 1e-9, st.factor_flops * 1e-9 / (st.factor_seconds - st.analyze_seconds));
     std::printf("peak memory                   %8.0f MiB\n", peak_rss_mib());
   };
   if (direct) {

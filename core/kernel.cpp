@@ -273,6 +273,8 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
                  {"factor_nnz", st.factor_nnz},
                  {"factor_mib", st.factor_mib},
                  {"factor_seconds", st.factor_seconds},
+                 {"analyze_seconds", st.analyze_seconds},
+                 {"factor_flops", st.factor_flops},
                  {"solve_seconds", st.solve_seconds},
                  {"iterations", st.iterations},
                  {"constraint_violation", run.solution.constraint_violation}};

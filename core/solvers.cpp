@@ -120,6 +120,8 @@ class CholmodSolver : public LinearSolver {
     auto t0 = Clock::now();
     guard.l = cholmod_l_analyze(&m, &c);
     if (!guard.l || c.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
+    st.analyze_seconds = seconds_since(t0);
+    st.factor_flops = c.fl;
     cholmod_l_factorize(&m, guard.l, &c);
     st.factor_seconds = seconds_since(t0);
     if (c.status == CHOLMOD_NOT_POSDEF) {
