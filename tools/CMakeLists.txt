@@ -8,5 +8,5 @@ target_link_libraries(peribeam_vtk PUBLIC peribeam_core PRIVATE ${VTK_LIBRARIES}
 # Object factories (OpenGL2 render window, FreeType text, context 2D) must be registered.
 vtk_module_autoinit(TARGETS peribeam_vtk MODULES ${VTK_LIBRARIES})
 
-add_executable(peribeam main.cpp table.cpp)
-target_link_libraries(peribeam PRIVATE peribeam_plugins peribeam_vtk peribeam_core)
+add_executable(peribeam main.cpp table.cpp bench.cpp)
+target_link_libraries(peribeam PRIVATE peribeam_plugins peribeam_vtk peribeam_core yaml-cpp)

@@ -22,6 +22,7 @@
 #include <vtkPNGWriter.h>
 #include <vtkPlane.h>
 #include <vtkPlot.h>
+#include <vtkPlotPoints.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -407,13 +408,22 @@ void render_line_plot(const LinePlot& plot, const FigureStyle& style, const std:
       if (std::isfinite(ser.y[i])) xs->InsertNextValue(ser.x[i]), ys->InsertNextValue(ser.y[i]);
     t->AddColumn(xs);
     t->AddColumn(ys);
-    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+    vtkPlot* line = chart->AddPlot(ser.line ? vtkChart::LINE : vtkChart::POINTS);
     line->SetInputData(t, 0, 1);
     const auto* c = palette[k % 8];
     line->SetColor(c[0], c[1], c[2], 255);
     line->SetWidth(2.5f);
     line->SetLabel(ser.label);
+    if (auto* pts = vtkPlotPoints::SafeDownCast(line); pts && (ser.markers || !ser.line)) {
+      // Colour and marker shape change at different periods, so up to 40 series stay distinct.
+      static constexpr int shapes[] = {vtkPlotPoints::CIRCLE, vtkPlotPoints::SQUARE, vtkPlotPoints::DIAMOND,
+                                       vtkPlotPoints::CROSS, vtkPlotPoints::PLUS};
+      pts->SetMarkerStyle(shapes[(k / 8) % 5]);
+      pts->SetMarkerSize(std::max(8.0f, style.height / 80.0f));
+    }
   }
+  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(plot.log_x);
+  chart->GetAxis(vtkAxis::LEFT)->SetLogScale(plot.log_y);
   chart->SetShowLegend(true);
   chart->GetLegend()->SetLabelSize(font);
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(plot.x_label);

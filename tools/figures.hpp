@@ -50,12 +50,15 @@ struct SectionView {
 struct LineSeries {
   std::string label;
   std::vector<double> x, y;
+  bool line = true;      ///< connect the points (false: markers only, a scatter plot)
+  bool markers = false;  ///< draw a marker at every point (always on when `line` is false)
 };
 
-/// Axis titles of a line plot.
+/// Axis titles and scales of a line plot.
 struct LinePlot {
   std::string x_label = "y", y_label = "u_z";
   std::vector<LineSeries> series;
+  bool log_x = false, log_y = false;  ///< logarithmic axes (every plotted value must be > 0)
 };
 
 /// Renders the deformed shape to a PNG (written atomically). Throws InputError on failure.

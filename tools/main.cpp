@@ -3,11 +3,13 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/build_context.hpp"
 #include "core/error.hpp"
+#include "tools/bench.hpp"
 #include "tools/table.hpp"
 #include "core/kernel.hpp"
 #include "core/particle_set.hpp"
@@ -26,6 +28,7 @@ usage:
   peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam voxelize SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]
+  peribeam bench LADDER [-o DIR] [--slow] [--only NAME,...] [--reference PROBE=VALUE,...] [--repeat N]
   peribeam render RESULT_DIR... [-o DIR]
   peribeam plugins
   peribeam describe TYPE
@@ -42,6 +45,13 @@ commands:
   table     compare runs: model, FE DOFs, PD DOFs, −u_z at probes A and B (Markdown on stdout;
             --csv FILE also writes CSV; --reference FILE puts reference values beside them, e.g.
             share/reference/seed_table.json, keyed by scene name)
+  bench     speed against error: run a ladder of models of one scene (share/bench/*.yaml: a scene and
+            --set overrides per model), each in its own process; print a Markdown table of DOFs,
+            time per stage, peak memory, probe values and relative errors against the reference
+            (--reference, else the ladder's, else its most refined model) with the Pareto front,
+            and write DIR/ladder.{md,csv,json}, DIR/pareto.png (log-log time against error) and
+            DIR/scaling.png (time against unknowns per `group`); DIR defaults to results/bench/<ladder>.
+            --slow adds the models marked slow (coupled PD), --only runs the named ones
   render    redraw a run's figures (its scene's `figure` outputs, or a deformed view) from the
             .vtu/.csv files it wrote, into DIR (default: the result folder); with several folders,
             also DIR/line_compare_u_z.png, u_z along the axis with one curve per run
@@ -66,6 +76,9 @@ struct Args {
   std::vector<peribeam::Override> overrides;
   std::string out_dir;
   std::string reference, csv;
+  bool slow = false, figures = true;
+  std::vector<std::string> only;
+  int repeat = 0;
   int verbosity = 1;
   bool progress = true;
 };
@@ -87,6 +100,20 @@ Args parse_args(int argc, char** argv) {
     else if (s.rfind("--output=", 0) == 0) a.out_dir = s.substr(9);
     else if (s == "--reference") a.reference = need_value(s);
     else if (s == "--csv") a.csv = need_value(s);
+    else if (s == "--slow") a.slow = true;
+    else if (s == "--no-figures") a.figures = false;
+    else if (s == "--only") {
+      std::stringstream names(need_value(s));
+      for (std::string n; std::getline(names, n, ',');) a.only.push_back(n);
+    } else if (s == "--repeat") {
+      const std::string v = need_value(s);
+      try {
+        a.repeat = std::stoi(v);
+      } catch (const std::exception&) {
+        a.repeat = 0;
+      }
+      if (a.repeat < 1) throw peribeam::InputError("--repeat needs a positive integer, got '" + v + "'");
+    }
     else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
     else if (s.rfind("--set=", 0) == 0) a.overrides.push_back(peribeam::parse_override(s.substr(6)));
     else if (!s.empty() && s[0] == '-') throw peribeam::InputError("unknown option '" + s + "' (see peribeam --help)");
@@ -270,6 +297,29 @@ int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
   return 0;
 }
 
+int bench_command(const Args& a) {
+  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam bench LADDER [-o DIR] [--slow] [--only NAME,...]");
+  peribeam::BenchOptions o;
+  o.ladder = a.positional[0];
+  o.out_dir = a.out_dir.empty() ? std::filesystem::path("results/bench") / o.ladder.stem() : std::filesystem::path(a.out_dir);
+  o.exe = std::filesystem::read_symlink("/proc/self/exe");  // each model runs in its own process: its own peak memory
+  o.slow = a.slow;
+  o.only = a.only;
+  o.repeat = a.repeat;
+  o.figures = a.figures;
+  o.verbosity = a.verbosity;
+  if (!a.reference.empty()) o.reference = peribeam::parse_reference_values(a.reference);
+  const auto report = peribeam::run_bench(o);
+  std::fputs(report.markdown.c_str(), stdout);
+  if (a.verbosity > 0) std::fprintf(stderr, "wrote %s/ladder.{md,csv,json} and figures\n", o.out_dir.string().c_str());
+  if (!report.failed.empty()) {
+    std::fprintf(stderr, "%zu model(s) failed; their rows say why (logs in %s/models/*/log.txt)\n", report.failed.size(),
+                 o.out_dir.string().c_str());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -304,6 +354,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (a.command == "voxelize") return voxelize_command(a, kernel);
+    if (a.command == "bench") return bench_command(a);
     if (a.command == "render") {
       if (a.positional.empty()) throw peribeam::InputError("usage: peribeam render RESULT_DIR... [-o DIR]");
       std::vector<std::filesystem::path> dirs(a.positional.begin(), a.positional.end());
