@@ -277,6 +277,7 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
                  {"factor_flops", st.factor_flops},
                  {"solve_seconds", st.solve_seconds},
                  {"iterations", st.iterations},
+                 {"rcond", st.rcond},
                  {"constraint_violation", run.solution.constraint_violation}};
   r["assembly"] = {{"elements", assembler.element_count()},
                    {"pattern_seconds", pattern_seconds},

@@ -23,6 +23,7 @@ struct SolveStats {
   double factor_nnz = 0;        ///< nonzeros of the factor(s); 0 for CG
   double factor_mib = 0;        ///< memory of the factor(s) in MiB (CG: preconditioner)
   long iterations = 0;          ///< CG iterations; 0 for direct solvers
+  double rcond = 0;             ///< reciprocal condition estimate from the factor (CHOLMOD, UMFPACK); 0 for CG
 };
 
 /// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.

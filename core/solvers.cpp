@@ -132,7 +132,10 @@ class CholmodSolver : public LinearSolver {
                                 orig);
     }
     if (c.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c.status) + ")");
+    // CHOLMOD's estimate is (min diag L / max diag L)²: cheap and rough, reported so
+    // that ill-conditioned (slender, high-order, high-contrast) models show how close they are.
     double rcond = cholmod_l_rcond(guard.l, &c);
+    st.rcond = rcond;
     if (!(rcond > singular_rcond_)) {
       // Locate the smallest pivot: it sits on (one of) the dofs that nothing holds.
       long where = -1;
@@ -223,6 +226,7 @@ class UmfpackSolver : public LinearSolver {
       throw SingularMatrixError("umfpack: the matrix is singular (a zero pivot)", -1);
     if (status != UMFPACK_OK) throw NumericalError("umfpack: factorization failed (status " + std::to_string(status) + ")");
     const double rcond = info[UMFPACK_RCOND];
+    st.rcond = rcond;
     if (!(rcond > singular_rcond_))
       throw SingularMatrixError("umfpack: the matrix is numerically singular (rcond estimate " + sci(rcond) + ")", -1);
     st.factor_nnz = info[UMFPACK_LNZ] + info[UMFPACK_UNZ];
