@@ -5,7 +5,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo run test bench clean seed-table
+.PHONY: all deps configure build demo run test bench clean seed-table benchmarks
 
 all: build
 
@@ -42,3 +42,16 @@ seed-table: build
 	$(BUILD)/tools/peribeam table $(SEED_OUT)/ibeam_te1 $(SEED_OUT)/ibeam_l9 $(SEED_OUT)/ibeam_te1_pd $(SEED_OUT)/ibeam_l9_pd \
 	  --reference share/reference/seed_table.json --csv $(SEED_OUT)/seed_table.csv | tee $(SEED_OUT)/seed_table.md
 	@echo "table: $(SEED_OUT)/seed_table.md and $(SEED_OUT)/seed_table.csv"
+
+# Speed against error (docs/benchmarks.md, DESIGN.md §8): the model ladders of share/bench/ (square
+# cantilever, seed-like I-beam, PD cantilever block, PD block scaling), niced, then spliced into
+# docs/benchmarks.md with the machine and what changed since the kept measurement (docs/bench/*.json).
+# BENCH_FLAGS=--slow (the default) includes the coupled I-beam models and the large PD sizes: about
+# 45 minutes and up to 7.3 GB; `make benchmarks BENCH_FLAGS=` takes a few minutes.
+BENCH_OUT ?= results/bench
+BENCH_FLAGS ?= --slow
+BENCH_LADDERS ?= square_cantilever ibeam pd_cantilever pd_block
+benchmarks: build
+	@for l in $(BENCH_LADDERS); do \
+	  nice -n 19 $(BUILD)/tools/peribeam bench share/bench/$$l.yaml -o $(BENCH_OUT)/$$l $(BENCH_FLAGS) || exit $$?; done
+	python3 tools/scripts/bench_doc.py docs/benchmarks.md $(BENCH_OUT) $(BENCH_LADDERS)

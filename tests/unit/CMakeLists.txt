@@ -16,3 +16,6 @@ peribeam_test(unit_osb_pd unit osb_pd/test_pd_stiffness.cpp osb_pd/test_pd_scene
 target_link_libraries(unit_osb_pd PRIVATE peribeam_osb_pd)
 peribeam_test(unit_figures unit tools/test_figures.cpp)
 target_link_libraries(unit_figures PRIVATE peribeam_vtk)
+peribeam_test(unit_bench unit tools/test_bench.cpp)
+target_link_libraries(unit_bench PRIVATE peribeam_vtk)
+add_dependencies(unit_bench peribeam)
