@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/body.hpp"
 #include "core/material.hpp"
@@ -18,6 +19,9 @@ struct BuildContext {
   std::map<std::string, std::shared_ptr<Material>> materials;
   std::map<std::string, std::shared_ptr<Section>> sections;
   std::map<std::string, std::shared_ptr<Body>> bodies;
+  /// Valid but doubtful choices found while building ("PD body 'b': δ = Δx ..."): printed as
+  /// "warning: ..." lines and listed in results.json under `warnings`.
+  std::vector<std::string> warnings;
 
   /// The material named by parameter `key` of `p` (validated to exist).
   const Material& material(const ParamSet& p, const std::string& key) const;

@@ -138,6 +138,7 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   std::vector<std::shared_ptr<Output>> outputs;
   for (const ParamSet& p : scene.outputs) outputs.push_back(make_object<Output>(registry_, Kind::output, p, ctx));
   auto solver = make_object<LinearSolver>(registry_, Kind::solver, scene.solver, ctx);
+  for (const auto& w : ctx.warnings) say(1, "warning: " + w);
   ConstraintMethod method = ConstraintMethod::eliminate;
   if (scene.solver.has("constraints") && scene.solver.string("constraints") == "saddle_point")
     method = ConstraintMethod::saddle_point;
@@ -325,6 +326,7 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   clock.stop();
 
   r["files"] = files;
+  r["warnings"] = ctx.warnings;
   nlohmann::json stages = nlohmann::json::object();
   stages["parse"] = parse_seconds;
   for (const auto& [name, s] : clock.stages()) stages[name] = s;

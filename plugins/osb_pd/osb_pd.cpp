@@ -1,5 +1,6 @@
 #include "plugins/osb_pd/osb_pd.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "core/build_context.hpp"
@@ -116,6 +117,18 @@ std::shared_ptr<PdBody> make_body(const ParamSet& p, BuildContext& ctx, bool bon
   o.surface_correction = p.string("surface_correction") == "energy";
   o.bond_based = bond_based;
   o.cracks = make_cracks(p, ctx.scene_dir);
+  const std::string key = p.has("horizon") ? "horizon" : "horizon_factor";
+  // Without partial volumes a horizon below √2·Δx keeps only the 6 face neighbours: axial bonds
+  // carry no shear, so every shear mode is a mechanism and the factorization would fail far from
+  // the cause. Refuse it here; with partial volumes the diagonal neighbours join (weakly): warn.
+  if (o.horizon >= dx * (1 - 1e-12) && o.horizon < std::sqrt(2.0) * dx * (1 - 1e-12) && !o.partial_volumes)
+    p.fail(key, "PD body '" + p.name + "': δ = " + std::to_string(o.horizon / dx) +
+                    "·Δx < √2·Δx leaves each particle only its 6 face neighbours, whose axial bonds carry no shear "
+                    "(a mechanism); use δ >= 1.5Δx (typically 3Δx) or partial_volumes: true");
+  if (o.horizon >= dx * (1 - 1e-12) && o.horizon < 2 * dx * (1 - 1e-12))
+    ctx.warnings.push_back("PD body '" + p.name + "' (" + p.location(key).str() + "): δ = " + std::to_string(o.horizon / dx) +
+                           "·Δx < 2Δx: the family is so small that the lattice error of the moduli is tens of percent "
+                           "(typical δ = 3Δx)");
   ParticleGrid grid = make_grid(p, ctx);
   try {
     return std::make_shared<PdBody>(p.name, std::move(grid), std::move(o));
