@@ -1,8 +1,13 @@
 // Requirement (issue 2): malformed scenes are rejected before any work with one message
 // "FILE:LINE:COL: message" naming the offending value; --set overrides are validated the same way;
-// the resolved scene (defaults filled in) parses back to the same scene.
+// the resolved scene (defaults filled in) parses back to the same scene. Issue 8: the same table
+// holds the errors found while building (horizon below spacing, empty regions, open or
+// self-intersecting surfaces, missing files, probes and loads that hit nothing), run through
+// `peribeam run`: exit 2, one located line, and no output folder left behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "core/scene.hpp"
@@ -62,7 +67,35 @@ struct Malformed {
   std::vector<Override> overrides;
   std::string where;    // expected "FILE:LINE:COL"
   std::string message;  // expected substring of the message
+  bool at_build = false;  // found while building (geometry, bodies, loads, probes): run through `peribeam run`
+  std::vector<std::pair<std::string, std::string>> files{};  // extra files next to the scene (name, content)
 };
+
+// A PD block scene for build-time errors; line numbers below refer to this text (1-based).
+const char* kPd =
+    "materials:\n"                                                                    // 1
+    "  m: {type: isotropic, youngs_modulus: 1000, poisson_ratio: 0.2}\n"              // 2
+    "bodies:\n"                                                                       // 3
+    "  b: {type: osb_pd, material: m, spacing: 1, horizon: 2,\n"                      // 4
+    "      region: {type: box, min: [0, 0, 0], max: [4, 8, 4]}}\n"                    // 5
+    "constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]\n"                        // 6
+    "loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 1, 0]}]\n"  // 7
+    "probes:\n"                                                                       // 8
+    "  end: [2, 7.5, 2]\n";                                                           // 9
+
+/// kPd with line `line` replaced by `text`.
+std::string edit_pd(int line, const std::string& text) {
+  auto lines = lines_of(kPd);
+  std::string out;
+  for (int k = 1; k <= static_cast<int>(lines.size()); ++k) out += (k == line ? text : lines[k - 1]) + "\n";
+  return out;
+}
+
+// An open surface (a tetrahedron without its base) and two interpenetrating closed tetrahedra, as OFF.
+const char* kOpenOff = "OFF\n4 3 0\n0 0 0\n4 0 0\n0 4 0\n0 0 4\n3 0 1 3\n3 1 2 3\n3 2 0 3\n";
+const char* kCrossedOff =
+    "OFF\n8 8 0\n0 0 0\n4 0 0\n0 4 0\n0 0 4\n1 1 1\n5 1 1\n1 5 1\n1 1 5\n"
+    "3 0 2 1\n3 0 1 3\n3 1 2 3\n3 2 0 3\n3 4 6 5\n3 4 5 7\n3 5 6 7\n3 6 4 7\n";
 
 std::vector<Malformed> table() {
   return {
@@ -89,6 +122,33 @@ std::vector<Malformed> table() {
       {"override_unknown_key", kBase, {{"bodies.chain.sprngs", "3"}}, "--set bodies.chain.sprngs=3:1:1",
        "unknown key 'sprngs' in body 'chain' (spring_chain); did you mean 'springs'?"},
       {"syntax_error", edit(17, "    at: [0, 1000, 0"), {}, "s.yaml:18:", "YAML syntax error"},
+      // Issue 8: the rest of the bad-input list. Parse-time first, then build-time (at_build).
+      // yaml-cpp closes an unterminated quote at the end of the text: the value is then a string.
+      {"unclosed_quote", edit(20, "  tip: \"[0, 1000, 0]"), {}, "s.yaml:20:8", "'probe tip' must be a list of numbers"},
+      {"tab_indentation", edit(4, "\tyoungs_modulus: 210000"), {}, "s.yaml:", "YAML syntax error"},
+      {"poisson_at_minus_one", edit(5, "    poisson_ratio: -1"), {}, "s.yaml:5:20", "'poisson_ratio' = -1 is out of range: must be > -1"},
+      {"poisson_above_half", edit(5, "    poisson_ratio: 0.7"), {}, "s.yaml:5:20", "must be < 0.5"},
+      {"zero_spacing", edit_pd(4, "  b: {type: osb_pd, material: m, spacing: 0, horizon: 2,"), {}, "s.yaml:4:43",
+       "'spacing' = 0 is out of range: must be > 0"},
+      {"negative_horizon", edit_pd(4, "  b: {type: osb_pd, material: m, spacing: 1, horizon: -2,"), {}, "s.yaml:4:55",
+       "'horizon' = -2 is out of range: must be > 0"},
+      {"negative_section_size", std::string(kBase) + "sections:\n  r: {type: rectangle, width: -3, height: 2}\n", {}, "s.yaml:22:31",
+       "'width' = -3 is out of range: must be > 0"},
+      {"horizon_below_spacing", edit_pd(4, "  b: {type: osb_pd, material: m, spacing: 1, horizon: 0.5,"), {}, "s.yaml:4:55",
+       "PD body 'b': the horizon δ = 0.500000 is smaller than the spacing", true},
+      {"empty_region", edit_pd(5, "      origin: [0, 0, 0], region: {type: box, min: [0.1, 0, 0], max: [0.2, 8, 4]}}"), {},
+       "s.yaml:5:34", "the region holds no grid point", true},
+      {"open_surface", edit_pd(5, "      region: {type: surface_file, file: open.off}}"), {}, "s.yaml:5:42",
+       "check 'closed' failed: the surface has 3 boundary edges", true, {{"open.off", kOpenOff}}},
+      {"self_intersecting_surface", edit_pd(5, "      region: {type: surface_file, file: crossed.off}}"), {}, "s.yaml:5:42",
+       "check 'not self-intersecting' failed", true, {{"crossed.off", kCrossedOff}}},
+      {"missing_surface_file", edit_pd(5, "      region: {type: surface_file, file: nowhere.stl}}"), {}, "s.yaml:5:42",
+       "does not exist", true},
+      {"probe_outside_every_body", edit_pd(9, "  end: [2, 9.5, 2]"), {}, "s.yaml:9:3", "probe 'end' lies outside every body", true},
+      {"load_selects_nothing", edit_pd(7, "loads: [{type: distributed_force, body: b, at: {y: [9, 10]}, total_force: [0, 1, 0]}]"), {},
+       "s.yaml:7:48", "the region selects no particle of body 'b'", true},
+      {"missing_section_file", std::string(kBase) + "sections:\n  r: {type: import, file: missing.step}\n", {}, "s.yaml:22:", "does not exist",
+       true},
   };
 }
 
@@ -100,6 +160,21 @@ class MalformedScene : public ::testing::TestWithParam<Malformed> {};
 
 TEST_P(MalformedScene, GivesLocatedMessage) {
   const Malformed& m = GetParam();
+  if (m.at_build) {
+    // Through the command: exit code 2, one located line, and no output folder left behind.
+    const auto dir = test::temp_dir("malformed");
+    const auto scene = test::write_text(dir / "s.yaml", m.text);
+    for (const auto& [name, content] : m.files) test::write_text(dir / name, content);
+    auto r = test::run_peribeam("run '" + scene.string() + "' -o '" + (dir / "out").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    const std::string where = (dir / "").string() + m.where;
+    EXPECT_EQ(r.err.rfind(where, 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(m.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "left an output folder";
+    std::filesystem::remove_all(dir);
+    return;
+  }
   Kernel k = test::make_kernel();
   try {
     parse_scene(m.text, "s.yaml", m.overrides, k.registry());
