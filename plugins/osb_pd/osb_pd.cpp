@@ -115,6 +115,7 @@ std::shared_ptr<PdBody> make_body(const ParamSet& p, BuildContext& ctx, bool bon
   o.influence = infl == "one" ? pd::Influence::one : infl == "inverse_distance" ? pd::Influence::inverse_distance : pd::Influence::gaussian;
   o.partial_volumes = p.boolean("partial_volumes");
   o.surface_correction = p.string("surface_correction") == "energy";
+  o.affine_correction = p.string("surface_correction") == "affine";
   o.bond_based = bond_based;
   o.cracks = make_cracks(p, ctx.scene_dir);
   const std::string key = p.has("horizon") ? "horizon" : "horizon_factor";
@@ -153,9 +154,11 @@ Schema body_schema(bool bond_based) {
   s.optional("partial_volumes", ParamType::boolean, false,
              "partial-volume factors β: the family reaches δ + Δx/2 and β falls linearly from 1 at δ − Δx/2 to 0");
   s.optional("surface_correction", ParamType::choice, std::string("none"),
-             "surface-effect correction: none, or energy (directional factors that restore the bulk dilatation and "
-             "deviatoric energy of uniaxial strain at every particle; reported in results.json)")
-      .choices = {"none", "energy"};
+             "surface-effect correction: none; energy (directional factors that restore the bulk dilatation and "
+             "deviatoric energy of uniaxial strain at every particle); or affine (families that miss bonds take the "
+             "continuum energy of their least-squares strain plus the OSB penalty on the non-affine rest: exact for "
+             "every affine field, identical to OSB for complete families). Reported in results.json")
+      .choices = {"none", "energy", "affine"};
   s.add("origin", ParamType::vec3, "one grid point (particles sit at origin + Δx·(i, j, k)); absent = the region's lower "
                                     "bounding-box corner + Δx/2, i.e. particles at cell centres")
       .with_unit("length");

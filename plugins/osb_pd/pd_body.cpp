@@ -100,6 +100,7 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
   model_.shear_modulus = e / (2 * (1 + nu));
   weighted_volumes(model_);
   if (opt_.surface_correction) correction_ = surface_correction(model_);
+  if (opt_.affine_correction && !opt_.bond_based) affine_particles_ = affine_correction(model_);
   component_ = bond_components(families_, components_);
   if (opt_.bond_based)
     for (std::size_t i = 0; i < grid_.size(); ++i)
@@ -216,6 +217,8 @@ void PdBody::describe(nlohmann::json& out) const {
                                  {"particles_corrected", correction_.particles_corrected},
                                  {"dilatation_factor", {correction_.dilatation_min, correction_.dilatation_max}},
                                  {"deviatoric_factor", {correction_.deviatoric_min, correction_.deviatoric_max}}};
+  else if (opt_.affine_correction)
+    out["surface_correction"] = {{"type", "affine"}, {"particles_corrected", affine_particles_}};
   else
     out["surface_correction"] = {{"type", "none"}};
 }

@@ -21,6 +21,7 @@ struct PdOptions {
   Influence influence = Influence::one;
   bool partial_volumes = false;  ///< partial-volume factors β near the horizon's edge
   bool surface_correction = false;  ///< energy-based directional surface correction
+  bool affine_correction = false;   ///< affine-exact energy of incomplete families (pd::affine_correction)
   bool bond_based = false;       ///< bond-based PD (one element per bond pair, no dilatation)
   std::vector<Crack> cracks;     ///< bonds crossing these are removed before anything else
 };
@@ -82,6 +83,7 @@ class PdBody : public Body, public ParticleSet {
   Families families_;
   Model model_;
   CorrectionReport correction_;
+  std::size_t affine_particles_ = 0;  // families given the affine-exact energy
   std::vector<std::pair<std::uint32_t, std::size_t>> pairs_;  // bond-based: (i, bond index of i → j > i)
   std::unordered_map<long long, std::uint32_t> by_index_;      // grid index key → particle
   std::size_t bonds_cut_ = 0, components_ = 0;

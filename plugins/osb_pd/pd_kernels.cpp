@@ -327,7 +327,55 @@ void for_bonds(const Model& model, std::size_t i, Fn&& fn) {
   }
 }
 
+using Vec6d = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// B_j / r_j of a bond direction n (see affine_correction).
+Vec6d strain_row(const Vec3& n) {
+  Vec6d b;
+  b << n[0] * n[0], n[1] * n[1], n[2] * n[2], n[0] * n[1], n[0] * n[2], n[1] * n[2];
+  return b;
+}
+
+/// M = Σ s_j B_j B_jᵀ of family i (s without the surface factors: affine excludes them).
+Mat6 strain_moment(const Model& model, std::size_t i) {
+  Mat6 m = Mat6::Zero();
+  for_bonds(model, i, [&](std::size_t, std::size_t, const BondTerms& b) {
+    const Vec6d bj = b.r * strain_row(b.n);
+    m.noalias() += b.s * bj * bj.transpose();
+  });
+  return m;
+}
+
+/// H = M⁻¹ D M⁻¹ − α M⁻¹ of family i: the energy is (α/2) Σ s e² + ½ yᵀ H y with y = Σ s_j B_j e_j.
+Mat6 affine_h(const Model& model, std::size_t i) {
+  const double kb = model.bulk_modulus, mu = model.shear_modulus, lambda = kb - 2.0 * mu / 3.0;
+  Mat6 d = Mat6::Zero();
+  d.topLeftCorner<3, 3>().setConstant(lambda);
+  for (int k = 0; k < 3; ++k) d(k, k) += 2 * mu;
+  for (int k = 3; k < 6; ++k) d(k, k) = mu;
+  const Mat6 minv = strain_moment(model, i).inverse();
+  return minv * d * minv - (15.0 * mu / model.m[i]) * minv;
+}
+
+bool is_affine(const Model& model, std::size_t i) { return !model.affine.empty() && model.affine[i]; }
+
 }  // namespace
+
+std::size_t affine_correction(Model& model) {
+  const std::size_t n = model.x.size();
+  model.affine.assign(n, 0);
+  std::size_t marked = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // A family whose bonds cannot resolve all six strain components keeps the OSB energy.
+    const Eigen::JacobiSVD<Mat6> svd(strain_moment(model, i));
+    const auto& sv = svd.singularValues();
+    if (!(sv[5] > 1e-8 * sv[0])) continue;
+    model.affine[i] = 1;
+    ++marked;
+  }
+  return marked;
+}
 
 double family_energy(const Model& model, std::size_t i, std::span<const double> u) {
   const Families& f = *model.families;
@@ -338,6 +386,16 @@ double family_energy(const Model& model, std::size_t i, std::span<const double> 
     for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
     return e;
   };
+  if (is_affine(model, i)) {
+    Vec6d y = Vec6d::Zero();
+    double see = 0;
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+      const double e = ext(j, b.n);
+      y += (b.s * e * b.r) * strain_row(b.n);
+      see += b.s * e * e;
+    });
+    return model.volume[i] * (0.5 * alpha * see + 0.5 * y.dot(affine_h(model, i) * y));
+  }
   double theta = 0;
   for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) { theta += b.c * ext(j, b.n); });
   double dev = 0;
@@ -375,11 +433,18 @@ std::vector<double> dilatations(const Model& model, std::span<const double> u) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     double t = 0;
+    Vec6d y = Vec6d::Zero();
     for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
       double e = 0;
       for (int a = 0; a < 3; ++a) e += b.n[a] * (u[3 * j + a] - u[3 * i + a]);
       t += b.c * e;
+      y += (b.s * e * b.r) * strain_row(b.n);
     });
+    if (is_affine(model, i)) {
+      // θ = tr ε̂ of the fitted strain.
+      const Vec6d eps = strain_moment(model, i).ldlt().solve(y);
+      t = eps[0] + eps[1] + eps[2];
+    }
     theta[i] = t;
   }
   return theta;
@@ -397,6 +462,23 @@ void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke) {
   if (!model.bond_based) {
     g.setZero(dim);
     h.setZero(dim);
+  }
+  if (is_affine(model, i)) {
+    // K_i = V_i [α Σ s_j a_j a_jᵀ + G H Gᵀ], column k of G = Σ_j s_j B_jk a_j.
+    Eigen::Matrix<double, Eigen::Dynamic, 6> gm = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(dim, 6);
+    for_bonds(model, i, [&](std::size_t k, std::size_t, const BondTerms& b) {
+      const Eigen::Index o = static_cast<Eigen::Index>(3 * (k + 1));
+      const Eigen::Matrix3d nn = (vi * alpha * b.s) * (b.n * b.n.transpose());
+      ke.block<3, 3>(0, 0) += nn;
+      ke.block<3, 3>(o, o) += nn;
+      ke.block<3, 3>(0, o) -= nn;
+      ke.block<3, 3>(o, 0) -= nn;
+      const Vec6d bj = (b.s * b.r) * strain_row(b.n);
+      gm.block<3, 6>(o, 0) += b.n * bj.transpose();
+      gm.block<3, 6>(0, 0) -= b.n * bj.transpose();
+    });
+    ke.noalias() += vi * (gm * affine_h(model, i) * gm.transpose());
+    return;
   }
   double q = 0;
   for_bonds(model, i, [&](std::size_t k, std::size_t, const BondTerms& b) {
@@ -436,37 +518,77 @@ void bond_pair_stiffness(const Model& model, std::size_t i, std::size_t k, Eigen
   ke.block<3, 3>(3, 0) = -nn;
 }
 
-void internal_force(const Model& model, std::span<const double> u, std::span<double> f_out) {
+namespace {
+
+/// Scalar force state of every bond of family i: calls fn(j, t, n) with the force t·n that family i
+/// puts on j (and −t·n on i), t = ∂(V_i W_i)/∂e_ij.
+template <class Fn>
+void for_force_states(const Model& model, std::size_t i, std::span<const double> u, Fn&& fn) {
   const Families& f = *model.families;
-  std::fill(f_out.begin(), f_out.end(), 0.0);
-  for (std::size_t i = 0; i < f.particle_count(); ++i) {
-    if (f.offset[i + 1] == f.offset[i]) continue;
-    const double vi = model.volume[i];
-    const double alpha = 15.0 * model.shear_modulus / model.m[i];
-    auto ext = [&](std::size_t j, const Vec3& n) {
-      double e = 0;
-      for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
-      return e;
-    };
-    double theta = 0, p = 0;
-    if (!model.bond_based) {
-      for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) { theta += b.c * ext(j, b.n); });
-      for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
-        p += b.s * (ext(j, b.n) - theta * b.r / 3.0) * b.r / 3.0;
-      });
-    }
-    // Scalar force state t of each bond: force t·n on j, −t·n on i.
+  if (f.offset[i + 1] == f.offset[i]) return;
+  const double vi = model.volume[i];
+  const double alpha = 15.0 * model.shear_modulus / model.m[i];
+  auto ext = [&](std::size_t j, const Vec3& n) {
+    double e = 0;
+    for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
+    return e;
+  };
+  if (is_affine(model, i)) {
+    // t_j = V_i s_j (α e_j + B_j·H y), y = Σ s_k B_k e_k.
+    Vec6d y = Vec6d::Zero();
     for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
-      const double e = ext(j, b.n);
-      const double t = model.bond_based
-                           ? vi * alpha * b.s * e
-                           : vi * ((model.bulk_modulus * theta - alpha * p) * b.c + alpha * b.s * (e - theta * b.r / 3.0));
-      for (int a = 0; a < 3; ++a) {
-        f_out[3 * j + a] += t * b.n[a];
-        f_out[3 * i + a] -= t * b.n[a];
-      }
+      y += (b.s * ext(j, b.n) * b.r) * strain_row(b.n);
+    });
+    const Vec6d hy = affine_h(model, i) * y;
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+      fn(j, vi * b.s * (alpha * ext(j, b.n) + b.r * strain_row(b.n).dot(hy)), b.n);
+    });
+    return;
+  }
+  double theta = 0, p = 0;
+  if (!model.bond_based) {
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) { theta += b.c * ext(j, b.n); });
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+      p += b.s * (ext(j, b.n) - theta * b.r / 3.0) * b.r / 3.0;
     });
   }
+  for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+    const double e = ext(j, b.n);
+    const double t = model.bond_based
+                         ? vi * alpha * b.s * e
+                         : vi * ((model.bulk_modulus * theta - alpha * p) * b.c + alpha * b.s * (e - theta * b.r / 3.0));
+    fn(j, t, b.n);
+  });
+}
+
+}  // namespace
+
+void internal_force(const Model& model, std::span<const double> u, std::span<double> f_out) {
+  std::fill(f_out.begin(), f_out.end(), 0.0);
+  for (std::size_t i = 0; i < model.families->particle_count(); ++i)
+    for_force_states(model, i, u, [&](std::size_t j, double t, const Vec3& n) {
+      for (int a = 0; a < 3; ++a) {
+        f_out[3 * j + a] += t * n[a];
+        f_out[3 * i + a] -= t * n[a];
+      }
+    });
+}
+
+std::vector<CutForce> forces_across_plane(const Model& model, std::span<const double> u, int axis, double value) {
+  std::vector<CutForce> out;
+  const std::size_t n = model.families->particle_count();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double si = model.x[i][axis] - value;
+    for_force_states(model, i, u, [&](std::size_t j, double t, const Vec3& dir) {
+      const double sj = model.x[j][axis] - value;
+      // Bonds with exactly one end on the positive side; ends on the plane count as negative.
+      if ((si > 0) == (sj > 0)) return;
+      const Vec3 at = model.x[i] + (si / (si - sj)) * (model.x[j] - model.x[i]);
+      // Internal force on the positive-side end: +t·n on j, −t·n on i.
+      out.push_back({at, sj > 0 ? Vec3(t * dir) : Vec3(-t * dir)});
+    });
+  }
+  return out;
 }
 
 std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count) {

@@ -71,6 +71,8 @@ struct Model {
   /// Surface-correction factors of each directed bond for the dilatation (G^D) and the deviatoric
   /// part (G^S); empty = 1 (no correction).
   std::vector<double> g_dilatation, g_deviatoric;
+  /// Particles whose family takes the affine-exact energy (see affine_correction); empty = none.
+  std::vector<std::uint8_t> affine;
 };
 
 /// Fills model.omega and model.m from the positions, volumes and families.
@@ -88,6 +90,20 @@ struct CorrectionReport {
 /// ellipsoidal mean G = (Σ_k (n_k/ḡ_k)²)^(−1/2) of ḡ_k = (F_ik + F_jk)/2 for F = D and F = S, so the
 /// corrected energy stays a sum of squares (K symmetric, positive semi-definite).
 CorrectionReport surface_correction(Model& model);
+
+/// Affine-exact families (surface_correction: affine). With the scalar extensions e_j of family i,
+/// B_j = r_j (n_x², n_y², n_z², n_x n_y, n_x n_z, n_y n_z) (so that B_j·ε = r_j n·ε·n for
+/// engineering-Voigt ε) and s_j = ω β V_j, the least-squares strain is ε̂ = M⁻¹ Σ s_j B_j e_j,
+/// M = Σ s_j B_j B_jᵀ, and the family energy becomes
+///   W_i = ½ ε̂ᵀ D ε̂ + (α/2) Σ_j s_j (e_j − B_j·ε̂)²,  α = 15μ/m_i, D the isotropic Voigt matrix:
+/// the continuum energy of its strain plus the OSB deviatoric penalty on what is not affine. For an
+/// isotropic (continuum) family this is exactly the OSB energy; on a lattice, and above all in the
+/// truncated families near faces and cracks, OSB's sums misstate the energy of affine fields and
+/// this does not. Forces stay along the bonds (W depends on the scalar extensions only); W is a sum
+/// of squares (K symmetric, positive semi-definite, zero only for rigid motions of the family).
+/// Marks every particle whose M is well conditioned (bonds resolving all six strain components);
+/// the others keep the OSB energy. Returns how many were marked.
+std::size_t affine_correction(Model& model);
 
 /// Energy of particle i's family, V_i W_i, for body displacements u (3n, node-major):
 ///   W_i = (K_b/2) θ_i² + (15μ/(2 m_i)) Σ_j ω G^S β V_j (e_ij − θ_i r/3)²,
@@ -117,6 +133,21 @@ void bond_pair_stiffness(const Model& model, std::size_t i, std::size_t bond_ind
 
 /// Internal force f = ∂(Σ_i V_i W_i)/∂u by force states (bond by bond, no matrix), f of size 3n.
 void internal_force(const Model& model, std::span<const double> u, std::span<double> f);
+
+/// One bond's contribution to the force carried across a plane: where the bond crosses it, and the
+/// force (N) of the bond's force state on the bond's end on the positive side.
+struct CutForce {
+  Vec3 at;     ///< crossing point of the bond segment with the plane (length)
+  Vec3 force;  ///< t·n (or −t·n) on the positive-side end; see forces_across_plane
+};
+
+/// The peridynamic force flux through the plane x[axis] = value: every bond term (of either end's
+/// family) joining a particle with x[axis] > value to one with x[axis] <= value, placed where the
+/// bond crosses the plane. Their sum F is the internal force K·u on the positive part, so for a body
+/// in equilibrium F equals the external force on that part (loads, reactions, coupling forces) —
+/// the traction ∫σ·n dA with n = +e_axis. Bond forces are parallel to the bond, so moments taken at
+/// the crossing points are exact too. Per unit area this is the PD (force-state) stress on the plane.
+std::vector<CutForce> forces_across_plane(const Model& model, std::span<const double> u, int axis, double value);
 
 /// Connected components of the bond graph: label of each particle (0, 1, ...) and their count.
 std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count);

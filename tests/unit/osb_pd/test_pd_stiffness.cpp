@@ -98,14 +98,15 @@ TEST(PdStiffness, EqualsFiniteDifferencesOfInternalForce) {
   for (Influence in : infl)
     for (bool partial : {false, true})
       for (bool crack : {false, true})
-        for (bool corr : {false, true}) {
+        for (int corr : {0, 1, 2}) {  // none, energy, affine
           PdOptions o;
           o.youngs_modulus = 70e3;
           o.poisson_ratio = 0.2;
           o.horizon = 1.8;
           o.influence = in;
           o.partial_volumes = partial;
-          o.surface_correction = corr;
+          o.surface_correction = corr == 1;
+          o.affine_correction = corr == 2;
           // A crack patch across the middle of x (between lattice planes x = 1 and 2), not cutting the body apart.
           if (crack) o.cracks.push_back(polygon_crack({Vec3(1.5, -1, -1), Vec3(1.5, 2.5, -1), Vec3(1.5, 2.5, 1.6), Vec3(1.5, -1, 1.6)}, "c"));
           // A random grid may leave a corner particle with coplanar bonds (rejected by the guard): draw again.
@@ -211,5 +212,46 @@ TEST(PdStiffness, AffineFieldPatchTest) {
       }
       EXPECT_GT(checked, 0);
       // The complete family's dilatation equals tr H exactly (cubic symmetry): checked through θ-energy.
+    }
+}
+
+TEST(PdStiffness, AffineCorrectionIsExactForAffineFields) {
+  // surface_correction: affine. Every family — complete or cut by the faces — stores exactly the
+  // continuum energy V_i ½ ε:C:ε of an affine field u = H x + c; the plain OSB family does not (on the
+  // lattice its sums are off in the bulk and far off near faces).
+  ParticleGrid g = grid_in_box({1.0, Vec3(0, 0, 0)}, Vec3(0, 0, 0), Vec3(8, 8, 8));
+  Eigen::Matrix3d hm;
+  hm << 1e-3, 2e-4, -3e-4, 5e-4, -7e-4, 1e-4, -2e-4, 6e-4, 4e-4;
+  const Vec3 c(0.1, -0.2, 0.3);
+  const double e = 75e3, nu = 0.2, lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  const Eigen::Matrix3d eps = 0.5 * (hm + hm.transpose());
+  const double w_exact = 0.5 * lambda * eps.trace() * eps.trace() + mu * (eps.array() * eps.array()).sum();
+  for (Influence in : {Influence::one, Influence::inverse_distance})
+    for (bool partial : {false, true}) {
+      PdOptions o;
+      o.youngs_modulus = e;
+      o.poisson_ratio = nu;
+      o.horizon = 2.0;
+      o.influence = in;
+      o.partial_volumes = partial;
+      o.affine_correction = true;
+      PdBody b("affine", g, o);
+      o.affine_correction = false;
+      PdBody plain("plain", g, o);
+      Eigen::VectorXd u(3 * Eigen::Index(g.size()));
+      for (std::size_t p = 0; p < g.size(); ++p) u.segment<3>(3 * Eigen::Index(p)) = hm * g.positions[p] + c;
+      const std::span<const double> su(u.data(), std::size_t(u.size()));
+      ASSERT_EQ(b.model().affine.size(), g.size());
+      double worst_plain = 0;
+      for (std::size_t p = 0; p < g.size(); ++p) {
+        ASSERT_EQ(b.model().affine[p], 1) << "particle " << p;  // every family here spans 3D
+        const double w = family_energy(b.model(), p, su) / g.volumes[p];
+        EXPECT_NEAR(w / w_exact, 1.0, 1e-10) << "particle " << p;
+        worst_plain = std::max(worst_plain, std::abs(family_energy(plain.model(), p, su) / g.volumes[p] / w_exact - 1));
+      }
+      EXPECT_GT(worst_plain, 0.05);
+      // θ reported for outputs is tr ε̂ = tr H.
+      const std::vector<double> theta = dilatations(b.model(), su);
+      for (double t : theta) EXPECT_NEAR(t, hm.trace(), 1e-12);
     }
 }

@@ -46,11 +46,11 @@ struct PdResult {
   double slab_mean_uz;  // volume mean of u_z over the particles of the loaded slab y ∈ [39, 40]
 };
 
-PdResult run_block(double dx) {
+PdResult run_block(double dx, const char* correction = "none") {
   Kernel k = test::make_kernel();
   const auto dir = test::temp_dir("verif_pd_cantilever");
   const double delta = 2 * dx;
-  std::vector<Override> ov;
+  std::vector<Override> ov{{"bodies.block.surface_correction", correction}};
   if (dx != 1.0) {
     char buf[200];
     ov.push_back({"bodies.block.spacing", std::to_string(dx)});
@@ -115,5 +115,25 @@ TEST(PdCantilever, AgainstCalculixAndConvergesUnderRefinement) {
   EXPECT_LT(ratio1, 1.0);
   // (2) Refinement at fixed δ/Δx shrinks the skin and clamp-layer effects: the gap to CalculiX
   // falls (a claim that can fail; the lattice part of the error stays, so no rate is asserted).
+  EXPECT_LT(std::abs(ratio05 - 1), std::abs(ratio1 - 1));
+}
+
+TEST(PdCantilever, AffineCorrectionAgainstCalculix) {
+  // surface_correction: affine makes every family exact for affine fields (faces included), which
+  // removes the surface and lattice stiffening above. What remains is of the other sign and first
+  // order in δ: in bending the strain varies across a family, and the one-sided family of a surface
+  // particle fits the strain at its centroid, about δ/3 inside the outer fibre, so the block is
+  // softer than the continuum. Asserted: within 5 % of CalculiX at Δx = 1 (measured 4 %, against
+  // 22 % without the correction), and closer at Δx = 0.5 (δ halves).
+  const nlohmann::json ref = reference();
+  const double ccx_slab1 = ref["reference"]["slab_particle_mean_uz"]["dx_1"];
+  const double ccx_slab05 = ref["reference"]["slab_particle_mean_uz"]["dx_0.5"];
+  const PdResult c = run_block(1.0, "affine");
+  const PdResult f = run_block(0.5, "affine");
+  const double ratio1 = c.slab_mean_uz / ccx_slab1, ratio05 = f.slab_mean_uz / ccx_slab05;
+  std::printf("PD affine dx = 1:   tip u_z %.6e (PD/ccx %.4f), slab mean PD/ccx %.4f\n", c.tip_uz,
+              c.tip_uz / ref["reference"]["tip"]["uz"].get<double>(), ratio1);
+  std::printf("PD affine dx = 0.5: slab mean PD/ccx %.4f\n", ratio05);
+  EXPECT_LT(std::abs(ratio1 - 1), 0.05);
   EXPECT_LT(std::abs(ratio05 - 1), std::abs(ratio1 - 1));
 }
