@@ -1,19 +1,23 @@
 // Requirements (issue 5, verification): a straight prismatic bar modelled FE–PD–FE (the PD block
 // replaces the whole section over 40 ≤ y ≤ 60 and is tied through its end layers): both solution
 // paths (elimination + CHOLMOD, saddle point + UMFPACK) agree to 1e-8 in u and λ, the interface
-// forces on each side of the block equal the load that passes through it (to 1e-6), and the
-// interface zone is exactly the two end layers.
+// forces on each side of the block equal the load that passes through it (to 1e-6), the interface
+// zone is exactly the two end layers, and the coupled bar reproduces the FE-only bar within 1 %
+// inside the PD zone and 0.5 % at the tip, under axial load and under bending.
 //
-// Not asserted yet: the issue's 1 % / 0.5 % agreement with the FE-only bar. The coupled bar is
-// 0.5–3 % stiffer at the tip depending on δ/Δx, partial volumes and surface correction — the PD
-// block's own discretization error near free faces (see tests/verification/pd), not the coupling's;
-// the test prints the ratios so the gap stays visible.
+// The block is the seed's PD (δ = 2Δx, here Δx = 0.5: 8 × 8 particles across the 4 × 4 section)
+// with partial volumes and surface_correction: affine. Without the correction the same bar is 3 %
+// stiffer at the tip (axial): the PD block's own error near its faces (at δ = 2Δx nearly every
+// particle of this section is within δ of a face), not the coupling's; the test prints the ratios.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include "core/scene.hpp"
+#include "plugins/osb_pd/pd_body.hpp"
 #include "tests/support/test_support.hpp"
 
 using namespace peribeam;
@@ -38,8 +42,8 @@ probes:
 )";
 
 const char* kCoupledExtra = R"(
-  block: {type: osb_pd, material: al, spacing: 0.5, horizon_factor: 3, partial_volumes: true,
-          region: {type: box, min: [-2, 39.75, -2], max: [2, 60.25, 2]}}
+  block: {type: osb_pd, material: al, spacing: 0.5, horizon_factor: 2, partial_volumes: true,
+          surface_correction: affine, region: {type: box, min: [-2, 39.75, -2], max: [2, 60.25, 2]}}
 couplings:
   - {type: lagrange_multiplier, bodies: [beam, block]}
 )";
@@ -64,7 +68,7 @@ double u(const RunResult& r, const char* probe, int c) {
 
 }  // namespace
 
-TEST(CouplingPatch, InterfaceForcesCarryTheLoadThroughTheBlock) {
+TEST(CouplingPatch, ReproducesTheFeBarAndCarriesTheLoadThroughTheBlock) {
   struct Case {
     const char* name;
     std::vector<Override> set;
@@ -73,8 +77,10 @@ TEST(CouplingPatch, InterfaceForcesCarryTheLoadThroughTheBlock) {
   for (const Case& c : {Case{"axial", {}, 1}, Case{"bending", {{"loads.0.total_force", "[0, 0, -1]"}}, 2}}) {
     RunResult fe = run(kFe, c.set);
     RunResult cp = run(coupled(), c.set);
-    std::printf("[ coupled / FE-only ] %s: tip %.5f, in PD zone %.5f\n", c.name, u(cp, "tip", c.c) / u(fe, "tip", c.c),
-                u(cp, "in_pd", c.c) / u(fe, "in_pd", c.c));
+    const double tip = u(cp, "tip", c.c) / u(fe, "tip", c.c), in_pd = u(cp, "in_pd", c.c) / u(fe, "in_pd", c.c);
+    std::printf("[ coupled / FE-only ] %s: tip %.5f, in PD zone %.5f\n", c.name, tip, in_pd);
+    EXPECT_NEAR(tip, 1.0, 0.005) << c.name;
+    EXPECT_NEAR(in_pd, 1.0, 0.01) << c.name;
     // The block carries the whole load: what enters at one end leaves at the other.
     const auto& cj = cp.results["couplings"][0];
     const double load = c.c == 1 ? 10.0 : -1.0;
@@ -101,40 +107,100 @@ TEST(CouplingPatch, EliminationAndSaddlePointAgree) {
   EXPECT_LT(dmax, 1e-8 * lmax);
 }
 
-TEST(CouplingPatch, BlockShearResultantBalancesTheBeam) {
-  // Bending (tip shear 1 N). The beam's σyy on the interface plane y = 40 integrates to its bending
-  // moment; inside the block, the particles' stresses (least-squares strain of each family, local
-  // law) must integrate to the same moment carried across, M(y) = M_FE(40) − (y − 40)·V, and to the
-  // same shear V — equilibrium, independent of either model's stiffness. Layers within 2δ of the
-  // tied end layers are skipped: there the PD field has a boundary layer against the beam's
-  // kinematics. Asserted: the shear within 5 % (midpoint sums over 8 × 8 particles). Reported only:
-  // the moment, which comes out ~27 % low — the local law applied to the fitted strain is not the
-  // PD block's own stress, and this 8-particle-wide block is markedly stiffer than E near its faces
-  // (docs/pd.md), so its strains are smaller than the beam's for the same moment. A stress from the
-  // PD force state would restore moment equilibrium by construction; it is not implemented yet.
-  RunResult cp = run(coupled(), {{"loads.0.total_force", "[0, 0, -1]"}});
-  const Body& beam = *cp.bodies[0];
-  const Body& block = *cp.bodies[1];
-  const Eigen::VectorXd ub = cp.body_displacement(beam), up = cp.body_displacement(block);
-  const std::span<const double> sb(ub.data(), static_cast<std::size_t>(ub.size()));
-  const std::span<const double> sp(up.data(), static_cast<std::size_t>(up.size()));
-  auto resultants = [&](const Body& b, std::span<const double> u, double y) {
-    double m = 0, v = 0;
-    const double da = 0.5 * 0.5;
-    for (double x = -1.75; x <= 1.76; x += 0.5)
-      for (double z = -1.75; z <= 1.76; z += 0.5) {
-        const Sample s = b.sample(Vec3(x, y, z), u);
-        m += (*s.stress)[1] * z * da;
-        v += (*s.stress)[5] * da;
-      }
-    return std::pair{m, v};
+TEST(CouplingPatch, StressContinuityAcrossTheInterface) {
+  // σyy and σyz on planes y = y0 across the block, from the PD side as the force-state flux (every
+  // bond crossing the plane carries its force state's force, placed where it crosses:
+  // pd::forces_across_plane) and from the FE side as the beam's stress at the interface y = 40.
+  // Resultants: the flux is the PD block's own internal force, so it must carry exactly the
+  // statics of the cantilever — N = 10 (axial case), V = −1 and M(y0) = 100 − y0 (bending case) —
+  // on every plane, to solver accuracy (asserted to 1e-6), independently of either model's
+  // stiffness. The beam's sampled σyy at y = 40 integrates to the same N and M within 1 %
+  // (asserted; its σyz resultant, printed, is 2 % low: TE-2 shear stress from displacements).
+  // Distribution: the PD traction per cell (0.5 × 0.5, one cell per particle column) and the beam's
+  // σyy at the cell centres, each against Saint-Venant's σyy = N/A + M(y) z/I, as RMS differences
+  // relative to the RMS of the closed form. Asserted: PD below 15 % on the plane just inside the
+  // tied end layer (the layer follows the beam's kinematics, its bonds to the block are one-sided),
+  // below 10 % at mid-block (measured 8.6 / 10.6 % and 5.9 / 7.9 %, axial / bending: the flux of
+  // bonds up to δ long is smeared over neighbouring cells, most in the outer ones); the beam below
+  // 2 % (its σyy at y = 40 is slightly perturbed by the tie forces).
+  struct Case {
+    const char* name;
+    std::vector<Override> set;
   };
-  const auto [m40, v40] = resultants(beam, sb, 40);
-  for (double y : {44.0, 50.0, 56.0}) {
-    const auto [m, v] = resultants(block, sp, y);
-    std::printf("[ resultants ] y = %.0f: PD M %.4f V %.4f; beam at 40: M %.4f V %.4f\n", y, m, v, m40, v40);
-    const double m_expected = m40 + (y - 40) * v40;  // dM/dy = −V with V = ∫σyz (here V < 0)
-    std::printf("[ resultants ] y = %.0f: moment ratio PD / equilibrium %.3f\n", y, m / m_expected);
-    EXPECT_NEAR(v / v40, 1.0, 0.05) << "y = " << y;
+  for (const Case& c : {Case{"axial", {}}, Case{"bending", {{"loads.0.total_force", "[0, 0, -1]"}}}}) {
+    const bool bending = std::string(c.name) == "bending";
+    RunResult cp = run(coupled(), c.set);
+    const Body& beam = *cp.bodies[0];
+    const auto* block = dynamic_cast<const pd::PdBody*>(cp.bodies[1].get());
+    ASSERT_NE(block, nullptr);
+    const Eigen::VectorXd ub = cp.body_displacement(beam), up = cp.body_displacement(*block);
+    const std::span<const double> sb(ub.data(), static_cast<std::size_t>(ub.size()));
+    const std::span<const double> sp(up.data(), static_cast<std::size_t>(up.size()));
+    // Beam side at y = 40: resultants and σyy at the cell centres.
+    constexpr int kCells = 8;
+    constexpr double kCell = 0.5, kArea = kCell * kCell;
+    double n_fe = 0, v_fe = 0, m_fe = 0;
+    std::array<double, kCells * kCells> s_fe{};
+    for (int ix = 0; ix < kCells; ++ix)
+      for (int iz = 0; iz < kCells; ++iz) {
+        const double x = -2 + kCell * (ix + 0.5), z = -2 + kCell * (iz + 0.5);
+        s_fe[ix * kCells + iz] = (*beam.sample(Vec3(x, 40, z), sb).stress)[1];
+        // Resultants by 2 × 2 Gauss points per cell (exact for the beam's polynomial stresses).
+        for (double gx : {-1.0, 1.0})
+          for (double gz : {-1.0, 1.0}) {
+            const double px = x + gx * kCell / (2 * std::sqrt(3.0)), pz = z + gz * kCell / (2 * std::sqrt(3.0));
+            const Vec6 st = *beam.sample(Vec3(px, 40, pz), sb).stress;
+            n_fe += st[1] * kArea / 4;
+            v_fe += st[5] * kArea / 4;
+            m_fe += st[1] * pz * kArea / 4;
+          }
+      }
+    // Saint-Venant: σyy = N/A + M z/I on the 4 × 4 section.
+    const double area = 16, inertia = 4.0 * 64.0 / 12.0;
+    auto closed_form = [&](double y, double z) { return bending ? (100.0 - y) * z / inertia : 10.0 / area; };
+    auto rms_against_closed_form = [&](const std::array<double, kCells * kCells>& s, double y) {
+      double d2 = 0, r2 = 0;
+      for (int ix = 0; ix < kCells; ++ix)
+        for (int iz = 0; iz < kCells; ++iz) {
+          const double ref = closed_form(y, -2 + kCell * (iz + 0.5));
+          d2 += (s[ix * kCells + iz] - ref) * (s[ix * kCells + iz] - ref);
+          r2 += ref * ref;
+        }
+      return std::sqrt(d2 / r2);
+    };
+    const double rms_fe = rms_against_closed_form(s_fe, 40);
+    EXPECT_LT(rms_fe, 0.02) << c.name;
+    if (bending) {
+      EXPECT_NEAR(m_fe / 60.0, 1.0, 0.01);
+    } else {
+      EXPECT_NEAR(n_fe / 10.0, 1.0, 0.01);
+    }
+    for (double y0 : {40.25, 44.25, 50.25, 56.25}) {
+      const auto cut = pd::forces_across_plane(block->model(), sp, 1, y0);
+      Vec3 f = Vec3::Zero();
+      double m = 0;
+      std::array<double, kCells * kCells> s_pd{};
+      for (const pd::CutForce& b : cut) {
+        f += b.force;
+        m += b.force[1] * b.at[2];
+        const int ix = std::clamp(int(std::floor((b.at[0] + 2) / kCell)), 0, kCells - 1);
+        const int iz = std::clamp(int(std::floor((b.at[2] + 2) / kCell)), 0, kCells - 1);
+        s_pd[ix * kCells + iz] += b.force[1] / kArea;
+      }
+      const double rms = rms_against_closed_form(s_pd, y0);
+      std::printf("[ stress continuity ] %s, y0 = %.2f: PD flux N %.6f V %.6f M %.6f (%zu bonds); beam at 40: N %.4f V %.4f "
+                  "M %.4f; sigma_yy RMS vs Saint-Venant: PD %.1f %%, beam (y = 40) %.1f %%\n",
+                  c.name, y0, f[1], f[2], m, cut.size(), n_fe, v_fe, m_fe, 100 * rms, 100 * rms_fe);
+      if (bending) {
+        EXPECT_NEAR(f[2], -1.0, 1e-6) << y0;
+        EXPECT_NEAR(m, 100.0 - y0, 1e-6 * 60) << y0;
+        EXPECT_NEAR(f[1], 0.0, 1e-6) << y0;
+      } else {
+        EXPECT_NEAR(f[1], 10.0, 1e-5) << y0;
+        EXPECT_NEAR(f[2], 0.0, 1e-6) << y0;
+      }
+      if (y0 < 41) EXPECT_LT(rms, 0.15) << c.name << " y0 = " << y0;
+      if (std::abs(y0 - 50.25) < 1e-9) EXPECT_LT(rms, 0.10) << c.name << " y0 = " << y0;
+    }
   }
 }
