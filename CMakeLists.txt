@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PERIBEAM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PERIBEAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PERIBEAM_FUZZ "Build the libFuzzer scene-parser target (clang only; tools/scripts/fuzz.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -38,6 +39,10 @@ if(PERIBEAM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(PERIBEAM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(PERIBEAM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

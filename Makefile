@@ -5,7 +5,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo run test bench clean seed-table benchmarks
+.PHONY: all deps configure build demo run test bench clean seed-table asan fuzz benchmarks
 
 all: build
 
@@ -29,6 +29,14 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Issue 8: the whole test suite under ASan + UBSan (build-asan; slow: ~3x the Release run), and the
+# scene parser under libFuzzer for FUZZ_SECONDS (build-fuzz, clang). docs/robustness.md has the details.
+FUZZ_SECONDS ?= 120
+asan:
+	@JOBS=$(JOBS) tools/scripts/sanitize.sh
+fuzz:
+	@JOBS=$(JOBS) tools/scripts/fuzz.sh $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD)

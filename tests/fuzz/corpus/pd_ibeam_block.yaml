@@ -1,0 +1,20 @@
+# The PD block of the seed-like I-beam alone (DESIGN.md §8): the whole I-section (369 particles per
+# layer at Δx = 1 mm, δ = 2 mm) extruded over y ∈ [399.5, 600.5] — 201 layers, 74169 particles,
+# 222507 DOFs, as in ibeam_l9_pd.yaml. Clamped over the first two layers (one horizon), 30 N in −z
+# spread over the last layer. A scaling benchmark (share/bench/pd_block.yaml) varies the length;
+# Jacobi-preconditioned CG keeps memory low (CHOLMOD needs ≈ 6.3 GB at this size).
+title: I-beam PD block (201 layers)
+materials:
+  al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
+sections:
+  ibeam: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47}
+bodies:
+  block: {type: osb_pd, material: al, spacing: 1, horizon: 2,
+          region: {type: extruded_section, section: ibeam, from: 399.5, to: 600.5}}
+constraints:
+  - {type: clamp, body: block, at: {y: [399.5, 401.5]}}
+loads:
+  - {type: distributed_force, body: block, at: {y: [599.5, 600.5]}, total_force: [0, 0, -30]}
+probes:
+  tip: {at: [0, 600, 0], body: block}
+solver: {type: cg, preconditioner: jacobi, tolerance: 1e-8}
