@@ -85,11 +85,11 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   for (auto& a : active_)
     for (int c = 0; c < static_cast<int>(m.cells.size()); ++c) a.push_back(c);
   const double tol = 1e-9 * (std::abs(opt_.from) + std::abs(opt_.to) + le);
+  auto on_boundary = [&](double y) {
+    const double s = (y - opt_.from) / le;
+    return std::abs(s - std::round(s)) * le <= tol && s > -0.5 && s < opt_.elements + 0.5;
+  };
   for (const Removal& r : opt_.removals) {
-    auto on_boundary = [&](double y) {
-      const double s = (y - opt_.from) / le;
-      return std::abs(s - std::round(s)) * le <= tol && s > -0.5 && s < opt_.elements + 0.5;
-    };
     if (!(r.to > r.from)) throw InputError("a removed span needs to > from");
     if (!on_boundary(r.from) || !on_boundary(r.to)) {
       std::ostringstream o;
@@ -107,6 +107,17 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
                              }),
               a.end());
     }
+  }
+
+  kinematic_only_.assign(opt_.elements, 0);
+  for (const auto& [from, to] : opt_.kinematic_only) {
+    if (!(to > from) || !on_boundary(from) || !on_boundary(to)) {
+      std::ostringstream o;
+      o << "the kinematic_only span [" << from << ", " << to << "] must be non-empty and start and end on element "
+        << "boundaries (every " << le << " from y = " << opt_.from << ")";
+      throw InputError(o.str());
+    }
+    for (long e = std::lround((from - opt_.from) / le); e < std::lround((to - opt_.from) / le); ++e) kinematic_only_[e] = 1;
   }
 
   // Body nodes: the (beam node, term) pairs some kept element uses.
@@ -205,6 +216,7 @@ void CufBeam::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) cons
 
 void CufBeam::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
   cuf::element_matrix(q_, *elements_[e].section, axial_, ke);
+  if (kinematic_only_[elements_[e].beam_element]) ke.setZero();
 }
 
 bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) const {
@@ -376,6 +388,7 @@ void CufBeam::describe(nlohmann::json& out) const {
   out["expansion_terms"] = terms_;
   out["beam_element"] = elem[opt_.element_order];
   out["beam_elements"] = opt_.elements;
+  out["kinematic_only_elements"] = std::count(kinematic_only_.begin(), kinematic_only_.end(), 1);
   out["beam_elements_kept"] = kept_elements();
   out["axial_integration"] = integ[static_cast<int>(opt_.integration)];
   out["section_nodes"] = mesh_->nodes.size();
@@ -523,6 +536,13 @@ void register_plugin(Registry& reg) {
     rm.nested->required("parts", ParamType::strings, "section parts or groups removed").items(1, 1000);
     rm.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
     rm.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
+    auto& ko = s.optional("kinematic_only", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
+                          "spans where the beam keeps its dofs but adds no stiffness: a coupled PD block covering the "
+                          "whole section there carries the load, and the beam only the coupling's kinematics (no "
+                          "stiffness counted twice where beam and block overlap)");
+    ko.nested = std::make_shared<Schema>();
+    ko.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
+    ko.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
     reg.add_type<Body>(
         Kind::body, "cuf_beam", "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions", s,
         [](const ParamSet& p, BuildContext& ctx) {
@@ -562,6 +582,7 @@ void register_plugin(Registry& reg) {
             rem.to = r->real("to");
             o.removals.push_back(rem);
           }
+          for (const auto& r : p.objects("kinematic_only")) o.kinematic_only.emplace_back(r->real("from"), r->real("to"));
           auto mesh = std::shared_ptr<const SectionMesh>(sec, &sec->mesh);
           try {
             return std::make_shared<CufBeam>(mesh, ctx.material(p, "material"), o);

@@ -34,6 +34,9 @@ struct BeamOptions {
   int element_order = 3;            ///< 1 = B2, 2 = B3, 3 = B4
   AxialIntegration integration = AxialIntegration::full;
   std::vector<Removal> removals;
+  /// Spans (element boundaries) whose elements keep their dofs but add no stiffness: a coupled PD
+  /// block that covers the whole section there carries the load, the beam only its kinematics.
+  std::vector<std::pair<double, double>> kinematic_only;
 };
 
 /// A CUF beam body. Body nodes are pairs (beam node i, expansion term τ) that some element uses;
@@ -103,6 +106,7 @@ class CufBeam : public Body {
   std::vector<std::pair<int, int>> node_pairs_;      ///< body node -> (beam node, term)
   std::vector<long> node_of_pair_;                   ///< (beam node, term) -> body node or −1
   std::vector<Element> elements_;
+  std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
   NineMatrices axial_;                               ///< equal-length elements share it
   std::map<std::vector<int>, NineMatrices> te_section_;  ///< TE: per active cell set
   std::vector<NineMatrices> le_section_;                 ///< LE: per cell

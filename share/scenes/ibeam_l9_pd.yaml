@@ -4,7 +4,11 @@
 # Remainder choice (the seed's 7911 FE DOFs): over 400..600 the beam keeps every part except the
 # top flange's left part (x < −1.5, z > 20.5), where the PD block alone carries the load (a crack
 # would go there). The PD particles inside the kept parts, and the end layers y = 400 and y = 600,
-# form the interface zone; there the beam and the PD block overlap and both carry stiffness.
+# form the interface zone. Over 400..600 the beam is `kinematic_only`: it keeps those DOFs (the
+# coupling's kinematics) but adds no stiffness, so the overlap does not count the material twice
+# (without it the coupled beam is 8 % stiffer than the FE-only one).
+# The PD block uses surface_correction: affine (every family exact for affine fields; at δ = 2Δx
+# the uncorrected block is markedly too stiff in this 3 mm thin-walled section, docs/pd.md).
 # See ibeam_l9_pd_replace.yaml for the other case: the block replaces the whole section.
 title: seed-like I-beam, L9–PD (remainder without top_flange_left)
 materials:
@@ -15,8 +19,9 @@ sections:
 bodies:
   beam: {type: cuf_beam, section: ibeam, material: al, expansion: {type: lagrange},
          axis: {from: 0, to: 1000, elements: 10, element: B4},
-         remove: [{parts: [top_flange_left], from: 400, to: 600}]}
-  crack_zone: {type: osb_pd, material: al, spacing: 1, horizon: 2,
+         remove: [{parts: [top_flange_left], from: 400, to: 600}],
+         kinematic_only: [{from: 400, to: 600}]}
+  crack_zone: {type: osb_pd, material: al, spacing: 1, horizon: 2, surface_correction: affine,
                region: {type: extruded_section, section: ibeam, from: 399.5, to: 600.5}}
 couplings:
   - {type: lagrange_multiplier, bodies: [beam, crack_zone]}

@@ -3,7 +3,8 @@
 # embedded in the L9 beam (10 B4 elements) and tied to it by Lagrange multipliers.
 # Here the block replaces the whole section over 400..600: the beam is cut there and the two
 # beam pieces are tied to the block only through its end layers y = 400 and y = 600 (interface
-# 2 × 369 particles). Compare with ibeam_l9_pd.yaml (the seed's thinned remainder).
+# 2 × 369 particles). Compare with ibeam_l9_pd.yaml (the seed's thinned remainder). The block uses
+# surface_correction: affine (docs/pd.md).
 title: seed-like I-beam, L9–PD (PD block replaces the whole section)
 materials:
   al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
@@ -14,7 +15,7 @@ bodies:
   beam: {type: cuf_beam, section: ibeam, material: al, expansion: {type: lagrange},
          axis: {from: 0, to: 1000, elements: 10, element: B4},
          remove: [{parts: [flanges, web], from: 400, to: 600}]}
-  crack_zone: {type: osb_pd, material: al, spacing: 1, horizon: 2,
+  crack_zone: {type: osb_pd, material: al, spacing: 1, horizon: 2, surface_correction: affine,
                region: {type: extruded_section, section: ibeam, from: 399.5, to: 600.5}}
 couplings:
   - {type: lagrange_multiplier, bodies: [beam, crack_zone]}
