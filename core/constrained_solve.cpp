@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 namespace peribeam {
 
@@ -12,6 +13,41 @@ const char* to_string(ConstraintMethod m) {
 namespace {
 
 using Triplet = Eigen::Triplet<double, SparseIndex>;
+
+/// a·b with the columns of b split among the OpenMP threads (Eigen's sparse product is serial; the
+/// elimination products W^T K_SS W dominate a coupled solve with many tied particles).
+SparseMatrix parallel_product(const SparseMatrix& a, const SparseMatrix& b) {
+  const int threads = omp_get_max_threads();
+  const Eigen::Index n = b.cols();
+  if (threads < 2 || n < 2 * threads || b.nonZeros() < 100000) return SparseMatrix(a * b);
+  // Chunks of about equal nonzeros of b.
+  std::vector<Eigen::Index> cut{0};
+  const auto* outer = b.outerIndexPtr();
+  for (int t = 1; t < threads; ++t) {
+    const SparseIndex target = b.nonZeros() * t / threads;
+    cut.push_back(std::lower_bound(outer, outer + n, target) - outer);
+  }
+  cut.push_back(n);
+  std::vector<SparseMatrix> part(threads);
+#pragma omp parallel for schedule(static, 1)
+  for (int t = 0; t < threads; ++t) part[t] = SparseMatrix(a * b.middleCols(cut[t], cut[t + 1] - cut[t]));
+  SparseIndex nnz = 0;
+  for (const auto& p : part) nnz += p.nonZeros();
+  SparseMatrix out(a.rows(), n);
+  out.resizeNonZeros(nnz);
+  SparseIndex at = 0;
+  for (int t = 0; t < threads; ++t) {
+    SparseMatrix& p = part[t];
+    p.makeCompressed();
+    for (Eigen::Index c = 0; c < p.cols(); ++c) out.outerIndexPtr()[cut[t] + c] = at + p.outerIndexPtr()[c];
+    std::copy(p.innerIndexPtr(), p.innerIndexPtr() + p.nonZeros(), out.innerIndexPtr() + at);
+    std::copy(p.valuePtr(), p.valuePtr() + p.nonZeros(), out.valuePtr() + at);
+    at += p.nonZeros();
+    p = SparseMatrix();
+  }
+  out.outerIndexPtr()[n] = at;
+  return out;
+}
 
 /// Rewrites a solver failure in terms of the body / node / component it happened at.
 [[noreturn]] void rethrow_located(const SingularMatrixError& e, const DofMap& dofs,
@@ -134,8 +170,9 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     ksr.setFromTriplets(tsr.begin(), tsr.end());
     kss.setFromTriplets(tss.begin(), tss.end());
     const SparseMatrix wt = w.transpose();
-    const SparseMatrix wk = wt * ksr;
-    const SparseMatrix corr = SparseMatrix(wk + SparseMatrix(wk.transpose())) + SparseMatrix(wt * (kss * w));
+    const SparseMatrix wk = parallel_product(wt, ksr);
+    const SparseMatrix corr =
+        SparseMatrix(wk + SparseMatrix(wk.transpose())) + parallel_product(wt, parallel_product(kss, w));
     SparseMatrix kr = krr + SparseMatrix(corr.triangularView<Eigen::Upper>());
     krr = SparseMatrix();
     Eigen::VectorXd fs(ns), fr(nr);
