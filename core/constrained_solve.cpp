@@ -101,17 +101,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
                          " is both constrained and used as a master");
 
   Eigen::VectorXd u_free(n);
-  // Full rows of K for the slave dofs (few: the interface), read from the upper triangle in one
-  // pass; they give λ and the elimination's corrections without ever forming the full K.
   const std::size_t ns = rows.size();
-  std::vector<std::vector<std::pair<long, double>>> k_rows(ns);
-  if (ns)
-    for (Eigen::Index col = 0; col < k.outerSize(); ++col)
-      for (SparseMatrix::InnerIterator it(k, col); it; ++it) {
-        const long i = it.row(), j = col;
-        if (slave_row[i] >= 0) k_rows[slave_row[i]].emplace_back(j, it.value());
-        if (i != j && slave_row[j] >= 0) k_rows[slave_row[j]].emplace_back(i, it.value());
-      }
   if (rows.empty()) {
     std::vector<std::size_t> map(n);
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
@@ -131,44 +121,23 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
         red[e] = nr++;
         red_to_global.push_back(dofs.global_of_equation(static_cast<long>(e)));
       }
-    // K_RR: the upper triangle without slave rows and columns (order-preserving renumbering).
-    SparseMatrix krr(nr, nr);
-    {
-      std::vector<SparseIndex> outer(nr + 1, 0);
-      for (Eigen::Index col = 0; col < k.outerSize(); ++col) {
-        if (red[col] < 0) continue;
-        SparseIndex cnt = 0;
-        for (SparseMatrix::InnerIterator it(k, col); it; ++it) cnt += red[it.row()] >= 0;
-        outer[red[col] + 1] = cnt;
-      }
-      for (long c = 0; c < nr; ++c) outer[c + 1] += outer[c];
-      krr.makeCompressed();
-      krr.resizeNonZeros(outer[nr]);
-      std::copy(outer.begin(), outer.end(), krr.outerIndexPtr());
-      for (Eigen::Index col = 0; col < k.outerSize(); ++col) {
-        if (red[col] < 0) continue;
-        SparseIndex p = outer[red[col]];
-        for (SparseMatrix::InnerIterator it(k, col); it; ++it)
-          if (red[it.row()] >= 0) {
-            krr.innerIndexPtr()[p] = red[it.row()];
-            krr.valuePtr()[p++] = it.value();
-          }
-      }
-    }
-    std::vector<Triplet> tw, tsr, tss;
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(ns);
+    // One symmetric permutation to [R; S] (R keeps its order) gives every block in a single pass.
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, SparseIndex> perm(static_cast<Eigen::Index>(n));
+    for (std::size_t e = 0; e < n; ++e) perm.indices()[e] = red[e] >= 0 ? red[e] : nr + slave_row[e];
+    SparseMatrix kp(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    kp = k.selfadjointView<Eigen::Upper>().twistedBy(perm);
+    SparseMatrix krr = SparseMatrix(kp.topLeftCorner(nr, nr)).triangularView<Eigen::Upper>();
+    const SparseMatrix ksr = kp.bottomLeftCorner(static_cast<Eigen::Index>(ns), nr);
+    const SparseMatrix kss = kp.bottomRightCorner(static_cast<Eigen::Index>(ns), static_cast<Eigen::Index>(ns));
+    kp = SparseMatrix();
+    std::vector<Triplet> tw;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ns));
     for (std::size_t i = 0; i < ns; ++i) {
       for (const auto& [m, w] : rows[i].masters) tw.emplace_back(i, red[m], w);
-      c[i] = rows[i].g;
-      for (const auto& [j, v] : k_rows[i]) {
-        if (slave_row[j] >= 0) tss.emplace_back(i, slave_row[j], v);
-        else tsr.emplace_back(i, red[j], v);
-      }
+      c[static_cast<Eigen::Index>(i)] = rows[i].g;
     }
-    SparseMatrix w(ns, nr), ksr(ns, nr), kss(ns, ns);
+    SparseMatrix w(static_cast<Eigen::Index>(ns), nr);
     w.setFromTriplets(tw.begin(), tw.end());
-    ksr.setFromTriplets(tsr.begin(), tsr.end());
-    kss.setFromTriplets(tss.begin(), tss.end());
     const SparseMatrix wt = w.transpose();
     const SparseMatrix wk = parallel_product(wt, ksr);
     const SparseMatrix corr =
@@ -230,11 +199,10 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   if (!rows.empty()) {
     // λ from the slave rows of K u + Bᵀ λ = f (the slave appears in its own row of B only).
     out.lambda.resize(rows.size());
+    const Eigen::VectorXd ku = k.selfadjointView<Eigen::Upper>() * u_free;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
-      double ku = 0;
-      for (const auto& [j, v] : k_rows[i]) ku += v * u_free[j];
-      out.lambda[i] = f[r.slave] - ku;
+      out.lambda[i] = f[r.slave] - ku[r.slave];
       double viol = u_free[r.slave] - r.g;
       for (const auto& [mm, w] : r.masters) viol -= w * u_free[mm];
       out.constraint_violation = std::max(out.constraint_violation, std::abs(viol));
