@@ -204,3 +204,76 @@ TEST(CouplingPatch, StressContinuityAcrossTheInterface) {
     }
   }
 }
+
+namespace {
+
+/// A PD block (Δx = 0.5, δ = 2Δx, affine) of the 4 × 4 section over [y0, y1].
+std::string block(const char* name, double y0, double y1) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "  %s: {type: osb_pd, material: al, spacing: 0.5, horizon_factor: 2, partial_volumes: true,\n"
+                "       surface_correction: affine, region: {type: box, min: [-2, %g, -2], max: [2, %g, 2]}}\n",
+                name, y0 - 0.25, y1 + 0.25);
+  return buf;
+}
+
+const char* kHead = R"(
+materials:
+  al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
+sections:
+  sq: {type: rectangle, width: 4, height: 4, mesh: {element: L9, divisions: {x: 2, z: 2}}}
+)";
+
+}  // namespace
+
+TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
+  // (a) one beam with two PD blocks (20..30 and 60..70), two couplings; (b) the beam split into two
+  // bodies (0..40 and 60..100) joined only through one block (40..60), each piece tied to it by its
+  // own coupling. Both must reproduce the FE-only bar like the single block does — 0.5 % at the tip
+  // per block, since each block's own PD error adds to the tip displacement (two blocks: 1 %;
+  // measured 0.74 % axial) — and every coupling's interface forces must carry the tip load through.
+  const std::string two_blocks =
+      std::string(kHead) +
+      "bodies:\n"
+      "  beam: {type: cuf_beam, section: sq, material: al, expansion: {type: taylor, order: 2},\n"
+      "         axis: {from: 0, to: 100, elements: 10, element: B4},\n"
+      "         remove: [{parts: [section], from: 20, to: 30}, {parts: [section], from: 60, to: 70}]}\n" +
+      block("b1", 20, 30) + block("b2", 60, 70) +
+      "couplings:\n  - {type: lagrange_multiplier, bodies: [beam, b1]}\n  - {type: lagrange_multiplier, bodies: [beam, b2]}\n"
+      "constraints:\n  - {type: clamp, body: beam, at: {y: 0}}\n"
+      "loads:\n  - {type: surface_traction, body: beam, y: 100, total_force: [0, 10, 0]}\n"
+      "probes:\n  tip: [0, 100, 0]\n";
+  const std::string split =
+      std::string(kHead) +
+      "bodies:\n"
+      "  left: {type: cuf_beam, section: sq, material: al, expansion: {type: taylor, order: 2},\n"
+      "         axis: {from: 0, to: 40, elements: 4, element: B4}}\n"
+      "  right: {type: cuf_beam, section: sq, material: al, expansion: {type: taylor, order: 2},\n"
+      "          axis: {from: 60, to: 100, elements: 4, element: B4}}\n" +
+      block("mid", 40, 60) +
+      "couplings:\n  - {type: lagrange_multiplier, bodies: [left, mid]}\n  - {type: lagrange_multiplier, bodies: [right, mid]}\n"
+      "constraints:\n  - {type: clamp, body: left, at: {y: 0}}\n"
+      "loads:\n  - {type: surface_traction, body: right, y: 100, total_force: [0, 10, 0]}\n"
+      "probes:\n  tip: {at: [0, 100, 0], body: right}\n";
+  for (const auto& [name, text] : {std::pair{"two blocks", two_blocks}, std::pair{"split beam", split}})
+    for (int c : {1, 2}) {
+      const std::vector<Override> set = c == 2 ? std::vector<Override>{{"loads.0.total_force", "[0, 0, -1]"}} : std::vector<Override>{};
+      const double load = c == 1 ? 10.0 : -1.0;
+      RunResult fe = run(kFe, set);
+      RunResult cp = run(text, set);
+      const double tip = u(cp, "tip", c) / u(fe, "tip", c);
+      std::printf("[ coupled / FE-only ] %s, %s: tip %.5f\n", name, c == 1 ? "axial" : "bending", tip);
+      const int blocks = std::string(name) == "two blocks" ? 2 : 1;
+      EXPECT_NEAR(tip, 1.0, 0.005 * blocks) << name;
+      ASSERT_EQ(cp.results["couplings"].size(), 2u);
+      for (const auto& cj : cp.results["couplings"]) {
+        // Each tie carries the load across: the particles it holds receive it in total (two-sided
+        // block: ±load on its two ends; one-sided tie of the split beam: the load once).
+        const double below = cj["force_on_particles_below_mid_y"][c].get<double>();
+        const double above = cj["force_on_particles_above_mid_y"][c].get<double>();
+        EXPECT_NEAR(std::abs(below) + std::abs(above), blocks * std::abs(load),
+                    1e-6 * std::abs(load))
+            << name;
+      }
+    }
+}
