@@ -1,7 +1,7 @@
 // Benchmark (issue 4, Performance): the PD block of the seed-like I-beam — the whole section of
 // DESIGN §8 over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
 // Prints the neighbour search, pattern + fill (assembly), CHOLMOD and CG solve times and peak memory.
-// Usage: bench_pd_block [--no-direct] [--no-cg] [--layers N] [--horizon-factor F]
+// Usage: bench_pd_block [--no-direct] [--no-cg] [--layers N] [--horizon-factor F] [--ordering auto|amd|metis|nesdis]
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -48,11 +48,13 @@ int main(int argc, char** argv) {
   bool direct = true, cg = true;
   int layers = 201;
   double factor = 2.0;
+  std::string ordering = "auto";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-direct")) direct = false;
     else if (!std::strcmp(argv[i], "--no-cg")) cg = false;
     else if (!std::strcmp(argv[i], "--layers") && i + 1 < argc) layers = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--horizon-factor") && i + 1 < argc) factor = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ordering") && i + 1 < argc) ordering = argv[++i];
   }
   double t = now();
   ParticleGrid grid = grid_in_extruded_section({1.0, std::nullopt}, i_section(), {}, 399.5, 399.5 + layers);
@@ -126,7 +128,7 @@ int main(int argc, char** argv) {
     std::printf("peak memory                   %8.0f MiB\n", peak_rss_mib());
   };
   if (direct) {
-    auto s = make_cholmod_solver();
+    auto s = make_cholmod_solver(ordering);
     Eigen::VectorXd x;
     SolveStats st = s->solve(k, Storage::upper, f, x);
     report("cholmod", st, x);
