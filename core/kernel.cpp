@@ -1,5 +1,6 @@
 #include "core/kernel.hpp"
 
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -175,7 +176,14 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   run.dofs = std::make_unique<DofMap>(body_ptrs);
   DofMap& dofs = *run.dofs;
   Fixer fixer(dofs);
-  for (const auto& c : constraints) c->apply(fixer);
+  for (std::size_t k = 0; k < constraints.size(); ++k) {
+    try {
+      constraints[k]->apply(fixer);
+    } catch (const InputError& e) {
+      if (!e.where().file.empty()) throw;
+      throw InputError(scene.constraints[k].where, e.message());  // name the constraint that conflicts
+    }
+  }
   dofs.finalize();
   Eigen::VectorXd f_all = Eigen::VectorXd::Zero(dofs.total_dofs());
   GlobalForces forces(dofs, f_all);
@@ -186,8 +194,20 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   }
   std::vector<MultiPointConstraint> mpcs;
   std::vector<std::size_t> mpc_count;
-  for (const auto& c : run.couplings) {
-    auto rows = c->constraints();
+  std::unordered_map<std::size_t, std::size_t> slave_owner;  // global slave dof -> coupling
+  for (std::size_t k = 0; k < run.couplings.size(); ++k) {
+    auto rows = run.couplings[k]->constraints();
+    // Conflicts are named here, at the coupling, while it is still known which one it is.
+    for (const auto& r : rows) {
+      const std::size_t g = dofs.offset(*r.slave.body) + r.slave.dof;
+      if (dofs.equation(g) < 0)
+        throw InputError(scene.couplings[k].where, "coupling " + std::to_string(k) + " constrains " + dofs.describe(g) +
+                                                       ", which a constraint already fixes");
+      const auto [it, fresh] = slave_owner.emplace(g, k);
+      if (!fresh)
+        throw InputError(scene.couplings[k].where, "couplings " + std::to_string(it->second) + " and " + std::to_string(k) +
+                                                       " both constrain " + dofs.describe(g));
+    }
     mpc_count.push_back(rows.size());
     mpcs.insert(mpcs.end(), rows.begin(), rows.end());
   }

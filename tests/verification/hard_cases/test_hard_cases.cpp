@@ -454,7 +454,7 @@ TEST(HardCases, OneLayerInterfaceZones) {
 // Expected (redundant constraints): a second clamp on the same dofs, and a fix of a component the
 // clamp already holds, change nothing (the same u to 1e-12). Contradictory or impossible ones are
 // refused as bad input (exit 2): two different values for one dof, a fix on a particle the coupling
-// ties, and the same coupling given twice.
+// ties, and the same coupling given twice — each located at the constraint or coupling that conflicts.
 TEST(HardCases, RedundantConstraints) {
   auto base = run_scene(kBar);
   auto twice = run_scene(kBar, {{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: clamp, body: beam, at: {y: 0}},"
@@ -467,6 +467,7 @@ TEST(HardCases, RedundantConstraints) {
       ADD_FAILURE() << "accepted: " << text;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+      EXPECT_FALSE(e.where().file.empty()) << "no FILE:LINE:COL: " << e.what();  // names the constraint or coupling
     }
   };
   refused({{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: beam, at: {y: 0}, components: [z], value: [0, 0, 1]}]"}},
@@ -474,5 +475,5 @@ TEST(HardCases, RedundantConstraints) {
   refused({{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: block, at: {y: 40}, components: [x]}]"}},
           "which a constraint already fixes");
   refused({{"couplings", "[{type: lagrange_multiplier, bodies: [beam, block]}, {type: lagrange_multiplier, bodies: [beam, block]}]"}},
-          "two couplings constrain");
+          "couplings 0 and 1 both constrain");
 }
