@@ -58,15 +58,29 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   const int p = opt_.element_order;
   const double le = (opt_.to - opt_.from) / opt_.elements;
 
-  c_ = material.stiffness();
-  if (opt_.expansion == ExpansionKind::taylor && opt_.poisson_correction) {
-    // Normal stresses decoupled (σ_ii = E ε_ii): the axial stress no longer feels the transverse
-    // normal strains that a low-order expansion cannot make vary over the section.
-    const double e = material.youngs_modulus();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) c_(i, j) = i == j ? e : 0.0;
+  // Material slots: 0 = the body's material, then one per distinct part material.
+  std::vector<const Material*> slots{&material};
+  cell_material_.assign(m.cells.size(), 0);
+  for (std::size_t c = 0; c < m.cells.size(); ++c) {
+    const auto part = static_cast<std::size_t>(m.cell_part[c]);
+    const Material* pm = part < opt_.part_material.size() ? opt_.part_material[part] : nullptr;
+    if (!pm) continue;
+    auto it = std::find(slots.begin(), slots.end(), pm);
+    if (it == slots.end()) it = slots.insert(slots.end(), pm);
+    cell_material_[c] = static_cast<int>(it - slots.begin());
   }
-  q_ = constitutive_blocks(c_);
+  for (const Material* mat : slots) {
+    Mat6 c = mat->stiffness();
+    if (opt_.expansion == ExpansionKind::taylor && opt_.poisson_correction) {
+      // Normal stresses decoupled (σ_ii = E ε_ii): the axial stress no longer feels the transverse
+      // normal strains that a low-order expansion cannot make vary over the section.
+      const double e = mat->youngs_modulus();
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) c(i, j) = i == j ? e : 0.0;
+    }
+    c_.push_back(c);
+    q_.push_back(constitutive_blocks(c));
+  }
 
   // Expansion.
   if (opt_.expansion == ExpansionKind::taylor) {
@@ -176,10 +190,14 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     }
     for (int e = 0; e < opt_.elements; ++e) {
       if (active_[e].empty() || te_section_.count(active_[e])) continue;
-      NineMatrices s = zero_nine(terms_);
-      for (int c : active_[e])
-        for (int k = 0; k < 9; ++k) s[k] += per_cell[c][k];
-      te_section_.emplace(active_[e], std::move(s));
+      std::vector<std::pair<int, NineMatrices>> by_material;
+      for (int c : active_[e]) {
+        auto it = std::find_if(by_material.begin(), by_material.end(),
+                               [&](const auto& bm) { return bm.first == cell_material_[c]; });
+        if (it == by_material.end()) it = by_material.insert(by_material.end(), {cell_material_[c], zero_nine(terms_)});
+        for (int k = 0; k < 9; ++k) it->second[k] += per_cell[c][k];
+      }
+      te_section_.emplace(active_[e], std::move(by_material));
     }
   }
 
@@ -187,13 +205,14 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   for (int e = 0; e < opt_.elements; ++e) {
     if (active_[e].empty()) continue;
     if (opt_.expansion == ExpansionKind::taylor) {
-      Element el{e, -1, {}, &te_section_.at(active_[e])};
+      Element el{e, -1, {}, {}};
+      for (const auto& [slot, nucleus] : te_section_.at(active_[e])) el.sections.emplace_back(slot, &nucleus);
       for (int jl = 0; jl <= p; ++jl)
         for (int t = 0; t < terms_; ++t) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
       elements_.push_back(std::move(el));
     } else {
       for (int c : active_[e]) {
-        Element el{e, c, {}, &le_section_[c]};
+        Element el{e, c, {}, {{cell_material_[c], &le_section_[c]}}};
         for (int jl = 0; jl <= p; ++jl)
           for (int t : m.cells[c]) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
         elements_.push_back(std::move(el));
@@ -215,13 +234,22 @@ int CufBeam::kept_elements() const {
 void CufBeam::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const { nodes = elements_[e].nodes; }
 
 void CufBeam::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
-  cuf::element_matrix(q_, *elements_[e].section, axial_, ke);
+  const auto& sections = elements_[e].sections;
+  cuf::element_matrix(q_[sections[0].first], *sections[0].second, axial_, ke);
+  if (sections.size() > 1) {
+    Eigen::MatrixXd part;
+    for (std::size_t k = 1; k < sections.size(); ++k) {
+      cuf::element_matrix(q_[sections[k].first], *sections[k].second, axial_, part);
+      ke += part;
+    }
+  }
   if (kinematic_only_[elements_[e].beam_element]) ke.setZero();
 }
 
 bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) const {
   const CellPoint cp = locate(*mesh_, Eigen::Vector2d(x, z), tol, active_[e]);
   if (cp.cell < 0) return false;
+  out.cell = cp.cell;
   if (opt_.expansion == ExpansionKind::taylor) {
     taylor_->eval(x, z, out.v);
     out.terms.resize(terms_);
@@ -292,7 +320,7 @@ Sample CufBeam::sample(const Vec3& x, std::span<const double> u) const {
       eps += p0 * (v.fx[kk] * a.n[jl] * un) + p1 * (v.f[kk] * a.dn[jl] * un) + p2 * (v.fz[kk] * a.n[jl] * un);
     }
   s.strain = eps;
-  s.stress = c_ * eps;
+  s.stress = c_[a.section.cell >= 0 ? cell_material_[a.section.cell] : 0] * eps;
   return s;
 }
 
@@ -536,6 +564,12 @@ void register_plugin(Registry& reg) {
     rm.nested->required("parts", ParamType::strings, "section parts or groups removed").items(1, 1000);
     rm.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
     rm.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
+    auto& pmat = s.optional("part_materials", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
+                            "materials of some section parts (the rest take `material`), e.g. a stiff web: "
+                            "[{parts: [web], material: steel}]; later entries win");
+    pmat.nested = std::make_shared<Schema>();
+    pmat.nested->required("parts", ParamType::strings, "section parts or groups").items(1, 1000);
+    pmat.nested->required("material", ParamType::reference, "isotropic material of those parts").ref_kind = "material";
     auto& ko = s.optional("kinematic_only", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
                           "spans where the beam keeps its dofs but adds no stiffness: a coupled PD block covering the "
                           "whole section there carries the load, and the beam only the coupling's kinematics (no "
@@ -583,6 +617,17 @@ void register_plugin(Registry& reg) {
             o.removals.push_back(rem);
           }
           for (const auto& r : p.objects("kinematic_only")) o.kinematic_only.emplace_back(r->real("from"), r->real("to"));
+          for (const auto& r : p.objects("part_materials")) {
+            const Material& mat = ctx.material(*r, "material");
+            for (const auto& part : r->strings("parts")) {
+              auto ids = sec->mesh.parts_named(part);
+              if (ids.empty()) r->fail("parts", "section '" + p.string("section") + "' has no part or group '" + part + "'");
+              for (int id : ids) {
+                if (o.part_material.size() <= static_cast<std::size_t>(id)) o.part_material.resize(id + 1, nullptr);
+                o.part_material[id] = &mat;
+              }
+            }
+          }
           auto mesh = std::shared_ptr<const SectionMesh>(sec, &sec->mesh);
           try {
             return std::make_shared<CufBeam>(mesh, ctx.material(p, "material"), o);

@@ -37,6 +37,8 @@ struct BeamOptions {
   /// Spans (element boundaries) whose elements keep their dofs but add no stiffness: a coupled PD
   /// block that covers the whole section there carries the load, the beam only its kinematics.
   std::vector<std::pair<double, double>> kinematic_only;
+  /// Material of each section part (index = part); empty or nullptr = the body's material.
+  std::vector<const Material*> part_material;
 };
 
 /// A CUF beam body. Body nodes are pairs (beam node i, expansion term τ) that some element uses;
@@ -65,8 +67,10 @@ class CufBeam : public Body {
   int kept_elements() const;
   const BeamOptions& options() const { return opt_; }
   const SectionMesh& mesh() const { return *mesh_; }
-  /// Constitutive matrix used (with the Poisson correction when on).
-  const Mat6& constitutive() const { return c_; }
+  /// Constitutive matrix of the body's material (with the Poisson correction when on); section
+  /// cell c uses constitutive(cell) (part_materials).
+  const Mat6& constitutive() const { return c_[0]; }
+  const Mat6& constitutive(int cell) const { return c_[static_cast<std::size_t>(cell_material_[static_cast<std::size_t>(cell)])]; }
   /// Cells active in beam element e (empty when the element is dropped).
   const std::vector<int>& active_cells(int e) const { return active_[e]; }
   /// y of beam node i.
@@ -77,12 +81,15 @@ class CufBeam : public Body {
     int beam_element;
     int cell;  ///< LE: the section cell; TE: −1 (all active cells)
     std::vector<std::size_t> nodes;
-    const NineMatrices* section;  ///< section nucleus of this element
+    /// Section nuclei of this element with the material slot each one takes (LE: one; TE: one per
+    /// material among the element's active cells).
+    std::vector<std::pair<int, const NineMatrices*>> sections;
   };
   /// Expansion values at (x, z) in beam element e: terms and their body node columns.
   struct Evaluated {
     std::vector<int> terms;  ///< expansion term ids τ
     ExpansionValues v;
+    int cell = -1;           ///< section cell holding the point
   };
   bool evaluate(int e, double x, double z, double tol, Evaluated& out) const;
   /// A point located along the axis and in the section: its element, section functions, and the
@@ -98,8 +105,9 @@ class CufBeam : public Body {
 
   std::shared_ptr<const SectionMesh> mesh_;
   BeamOptions opt_;
-  Mat6 c_;
-  NineBlocks q_;
+  std::vector<Mat6> c_;        ///< material slots: 0 = the body's material, then the parts' own
+  std::vector<NineBlocks> q_;
+  std::vector<int> cell_material_;  ///< material slot of each section cell
   int terms_ = 0;
   std::unique_ptr<TaylorBasis> taylor_;
   std::vector<std::vector<int>> active_;             ///< per beam element
@@ -108,7 +116,8 @@ class CufBeam : public Body {
   std::vector<Element> elements_;
   std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
   NineMatrices axial_;                               ///< equal-length elements share it
-  std::map<std::vector<int>, NineMatrices> te_section_;  ///< TE: per active cell set
+  /// TE: per active cell set, one nucleus per material slot present in it.
+  std::map<std::vector<int>, std::vector<std::pair<int, NineMatrices>>> te_section_;
   std::vector<NineMatrices> le_section_;                 ///< LE: per cell
 };
 

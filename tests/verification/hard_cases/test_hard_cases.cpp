@@ -477,3 +477,41 @@ TEST(HardCases, RedundantConstraints) {
   refused({{"couplings", "[{type: lagrange_multiplier, bodies: [beam, block]}, {type: lagrange_multiplier, bodies: [beam, block]}]"}},
           "couplings 0 and 1 both constrain");
 }
+
+// Expected (material contrast inside one section, `part_materials`): the seed-like I-beam with its
+// web 1e6 times stiffer than the flanges behaves as the web alone — the same beam with the flanges
+// removed over the whole length, loaded on the web — to 1e-4 at the tip (the flanges add a
+// stiffness of order 1e-6·I_flanges/I_web ≈ 7e-6), for LE (L9) and TE-3; the solve stays
+// backward stable (< 1e-12) while rcond drops with the contrast. The web alone is checked against
+// Timoshenko for a 3 × 41 rectangle (within 2 %: the clamp's 3D boundary layer stiffens it).
+TEST(HardCases, MaterialContrastBetweenSectionParts) {
+  const double e = 75000, nu = 0.2, contrast = 1e6, l = 1000, f = 30;
+  auto scene = [&](const std::string& expansion, bool web_only) {
+    return "materials:\n"
+           "  soft: {type: isotropic, youngs_modulus: " + std::to_string(e) + ", poisson_ratio: 0.2}\n"
+           "  stiff: {type: isotropic, youngs_modulus: " + std::to_string(e * contrast) + ", poisson_ratio: 0.2}\n"
+           "sections:\n"
+           "  ibeam: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47,\n"
+           "          mesh: {element: L9, divisions: {flange: [2, 1, 2], flange_thickness: 1, web: 4}}}\n"
+           "bodies:\n"
+           "  beam: {type: cuf_beam, section: ibeam, material: soft, expansion: " + expansion + ",\n"
+           "         axis: {from: 0, to: 1000, elements: 10, element: B4},\n" +
+           (web_only ? std::string("         remove: [{parts: [flanges], from: 0, to: 1000}],\n") : std::string()) +
+           "         part_materials: [{parts: [web], material: stiff}]}\n"
+           "constraints:\n  - {type: clamp, body: beam, at: {y: 0}}\n"
+           "loads:\n  - {type: surface_traction, body: beam, y: 1000, patch: {x: [-1.5, 1.5], z: [-20.5, 20.5]},\n"
+           "     total_force: [0, 0, -30]}\n"
+           "probes:\n  tip: {at: [0, 1000, 0], body: beam}\n";
+  };
+  auto tip = [](const nlohmann::json& r) { return r["probes"]["tip"]["displacement"][2].get<double>(); };
+  const double ew = e * contrast, g = ew / (2 * (1 + nu)), iw = 3.0 * 41 * 41 * 41 / 12, aw = 3.0 * 41;
+  const double timoshenko = -(f * l * l * l / (3 * ew * iw) + f * l / (10 * (1 + nu) / (12 + 11 * nu) * g * aw));
+  for (const std::string ex : {"{type: lagrange}", "{type: taylor, order: 3}"}) {
+    const auto both = run_scene(scene(ex, false));
+    const auto web = run_scene(scene(ex, true));
+    const double err = report("contrast 1e6 web/flanges, " + ex, tip(both), tip(web), both);
+    EXPECT_NEAR(err, 0, 1e-4) << ex;
+    EXPECT_LT(both["solver"]["backward_error"].get<double>(), 1e-12) << ex;
+    EXPECT_NEAR(report("web alone vs Timoshenko, " + ex, tip(web), timoshenko, web), 0, 0.02) << ex;
+  }
+}
