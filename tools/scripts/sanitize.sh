@@ -19,4 +19,11 @@ cmake --build "$build" -j "$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1:check_initialization_order=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tools/scripts/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 1500 "$@"
+cd "$build"
+# The tests that render (Figures, Outputs; Regression runs scenes with figures) load Mesa's GL driver, which is dlclose'd at exit: its
+# one-time allocations then show up as leaks from "<unknown module>" that no suppression can name.
+# They run with leak checking off; every other ASan and UBSan check stays on for them.
+status=0
+ctest --output-on-failure -j "$jobs" --timeout 1500 -E '^(Figures|Outputs|Regression)\.' "$@" || status=1
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j "$jobs" --timeout 1500 -R '^(Figures|Outputs|Regression)\.' "$@" || status=1
+exit $status
