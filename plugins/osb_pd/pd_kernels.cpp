@@ -360,6 +360,22 @@ Mat6 affine_h(const Model& model, std::size_t i) {
 
 bool is_affine(const Model& model, std::size_t i) { return !model.affine.empty() && model.affine[i]; }
 
+/// Scalar extension e_ij = n·(u_j − u_i) of the bond i → j with unit direction n.
+double extension(std::span<const double> u, std::size_t i, std::size_t j, const Vec3& n) {
+  double e = 0;
+  for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
+  return e;
+}
+
+/// y = Σ_j s_j B_j e_j of family i (the right-hand side of its least-squares strain, M ε̂ = y).
+Vec6d strain_moments_of(const Model& model, std::size_t i, std::span<const double> u) {
+  Vec6d y = Vec6d::Zero();
+  for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
+    y += (b.s * extension(u, i, j, b.n) * b.r) * strain_row(b.n);
+  });
+  return y;
+}
+
 }  // namespace
 
 std::size_t affine_correction(Model& model) {
@@ -381,19 +397,11 @@ double family_energy(const Model& model, std::size_t i, std::span<const double> 
   const Families& f = *model.families;
   if (f.offset[i + 1] == f.offset[i]) return 0;
   const double alpha = 15.0 * model.shear_modulus / model.m[i];
-  auto ext = [&](std::size_t j, const Vec3& n) {
-    double e = 0;
-    for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
-    return e;
-  };
+  auto ext = [&](std::size_t j, const Vec3& n) { return extension(u, i, j, n); };
   if (is_affine(model, i)) {
-    Vec6d y = Vec6d::Zero();
+    const Vec6d y = strain_moments_of(model, i, u);
     double see = 0;
-    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
-      const double e = ext(j, b.n);
-      y += (b.s * e * b.r) * strain_row(b.n);
-      see += b.s * e * e;
-    });
+    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) { see += b.s * ext(j, b.n) * ext(j, b.n); });
     return model.volume[i] * (0.5 * alpha * see + 0.5 * y.dot(affine_h(model, i) * y));
   }
   double theta = 0;
@@ -433,17 +441,12 @@ std::vector<double> dilatations(const Model& model, std::span<const double> u) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     double t = 0;
-    Vec6d y = Vec6d::Zero();
-    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
-      double e = 0;
-      for (int a = 0; a < 3; ++a) e += b.n[a] * (u[3 * j + a] - u[3 * i + a]);
-      t += b.c * e;
-      y += (b.s * e * b.r) * strain_row(b.n);
-    });
     if (is_affine(model, i)) {
       // θ = tr ε̂ of the fitted strain.
-      const Vec6d eps = strain_moment(model, i).ldlt().solve(y);
+      const Vec6d eps = strain_moment(model, i).ldlt().solve(strain_moments_of(model, i, u));
       t = eps[0] + eps[1] + eps[2];
+    } else {
+      for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) { t += b.c * extension(u, i, j, b.n); });
     }
     theta[i] = t;
   }
@@ -528,18 +531,10 @@ void for_force_states(const Model& model, std::size_t i, std::span<const double>
   if (f.offset[i + 1] == f.offset[i]) return;
   const double vi = model.volume[i];
   const double alpha = 15.0 * model.shear_modulus / model.m[i];
-  auto ext = [&](std::size_t j, const Vec3& n) {
-    double e = 0;
-    for (int a = 0; a < 3; ++a) e += n[a] * (u[3 * j + a] - u[3 * i + a]);
-    return e;
-  };
+  auto ext = [&](std::size_t j, const Vec3& n) { return extension(u, i, j, n); };
   if (is_affine(model, i)) {
     // t_j = V_i s_j (α e_j + B_j·H y), y = Σ s_k B_k e_k.
-    Vec6d y = Vec6d::Zero();
-    for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
-      y += (b.s * ext(j, b.n) * b.r) * strain_row(b.n);
-    });
-    const Vec6d hy = affine_h(model, i) * y;
+    const Vec6d hy = affine_h(model, i) * strain_moments_of(model, i, u);
     for_bonds(model, i, [&](std::size_t, std::size_t j, const BondTerms& b) {
       fn(j, vi * b.s * (alpha * ext(j, b.n) + b.r * strain_row(b.n).dot(hy)), b.n);
     });
