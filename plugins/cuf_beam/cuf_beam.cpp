@@ -233,6 +233,21 @@ int CufBeam::kept_elements() const {
 
 void CufBeam::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const { nodes = elements_[e].nodes; }
 
+void CufBeam::check_support(const std::vector<bool>& held) const {
+  std::vector<char> stiff(node_pairs_.size(), 0);
+  for (const Element& el : elements_)
+    if (!kinematic_only_[el.beam_element])
+      for (std::size_t n : el.nodes) stiff[n] = 1;
+  std::size_t loose = 0, first = 0;
+  for (std::size_t n = 0; n < stiff.size(); ++n)
+    if (!stiff[n] && !(held[3 * n] && held[3 * n + 1] && held[3 * n + 2]) && loose++ == 0) first = n;
+  if (loose)
+    throw NumericalError("body '" + name() + "': " + std::to_string(loose) +
+                         " node(s) lie only in kinematic_only spans (no beam stiffness there) and are neither fixed "
+                         "nor tied by a coupling, the first at y = " + std::to_string(node_y(node_pairs_[first].first)) +
+                         "; couple a PD block that covers the whole section over the span, or drop kinematic_only");
+}
+
 void CufBeam::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
   const auto& sections = elements_[e].sections;
   cuf::element_matrix(q_[sections[0].first], *sections[0].second, axial_, ke);

@@ -50,6 +50,8 @@ class CufBeam : public Body {
   std::size_t node_count() const override { return node_pairs_.size(); }
   std::size_t element_count() const override { return elements_.size(); }
   void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
+  /// Nodes that only kinematic_only elements use have no stiffness: each must be fixed or tied.
+  void check_support(const std::vector<bool>& held) const override;
   void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
   bool contains(const Vec3& x, double tol) const override;
   Basis basis_at(const Vec3& x) const override;

@@ -277,3 +277,16 @@ TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
       }
     }
 }
+
+TEST(CouplingPatch, KinematicOnlySpanWithoutABlockIsAClearError) {
+  // A kinematic_only span adds no stiffness; with no coupling to hold its nodes the system would be
+  // singular. The beam names the problem before any factorization.
+  try {
+    run(kFe, {{"bodies.beam.kinematic_only", "[{from: 40, to: 60}]"}});
+    ADD_FAILURE() << "accepted a kinematic_only span that nothing holds";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("kinematic_only"), std::string::npos) << m;
+    EXPECT_NE(m.find("body 'beam'"), std::string::npos) << m;
+  }
+}
