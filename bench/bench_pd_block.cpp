@@ -1,7 +1,10 @@
 // Benchmark (issue 4, Performance): the PD block of the seed-like I-beam — the whole section of
 // DESIGN §8 over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
 // Prints the neighbour search, pattern + fill (assembly), CHOLMOD and CG solve times and peak memory.
-// Usage: bench_pd_block [--no-direct] [--no-cg] [--layers N] [--horizon-factor F] [--ordering auto|amd|metis|nesdis]
+// Usage: bench_pd_block [--no-direct] [--no-cg] [--ichol] [--bond-based] [--layers N] [--horizon-factor F]
+//                       [--ordering auto|amd|metis|nesdis]
+// CG runs with the bond-factor preconditioner (to 1e-10) and Jacobi (to 1e-8); --ichol adds incomplete
+// Cholesky (≈ 9 min on the full block).
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -49,12 +52,15 @@ int main(int argc, char** argv) {
   int layers = 201;
   double factor = 2.0;
   std::string ordering = "auto";
+  bool bond_based = false, ichol = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-direct")) direct = false;
     else if (!std::strcmp(argv[i], "--no-cg")) cg = false;
     else if (!std::strcmp(argv[i], "--layers") && i + 1 < argc) layers = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--horizon-factor") && i + 1 < argc) factor = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--ordering") && i + 1 < argc) ordering = argv[++i];
+    else if (!std::strcmp(argv[i], "--bond-based")) bond_based = true;
+    else if (!std::strcmp(argv[i], "--ichol")) ichol = true;
   }
   double t = now();
   ParticleGrid grid = grid_in_extruded_section({1.0, std::nullopt}, i_section(), {}, 399.5, 399.5 + layers);
@@ -63,6 +69,10 @@ int main(int argc, char** argv) {
   o.youngs_modulus = 75000;
   o.poisson_ratio = 0.2;
   o.horizon = factor;
+  if (bond_based) {
+    o.bond_based = true;
+    o.poisson_ratio = 0.25;
+  }
   t = now();
   const double c0 = cpu();
   pd::PdBody body("pd_block", std::move(grid), o);
@@ -133,14 +143,32 @@ int main(int argc, char** argv) {
     SolveStats st = s->solve(k, Storage::upper, f, x);
     report("cholmod", st, x);
   }
+  double direct_uz = 0;
+  if (direct) direct_uz = tip_uz;
   if (cg) {
-    for (const char* pc : {"jacobi", "ichol"}) {
-      auto s = make_cg_solver(pc, 1e-8, 0);
-      s->set_tolerance(1e-7);
+    std::vector<std::pair<const char*, double>> runs{{"bond_factor", 1e-10}, {"jacobi", 1e-8}};
+    if (ichol) runs.emplace_back("ichol", 1e-8);
+    for (const auto& [pc, tol] : runs) {
+      auto s = make_cg_solver(pc, tol, 0);
+      double t_aux = 0;
+      if (s->wants_auxiliary()) {
+        // The operator the preconditioner factors: the bond part (one 6 × 6 matrix per bond pair).
+        t = now();
+        SystemAssembler pa(dofs, Operator::preconditioner);
+        pa.build_pattern();
+        Eigen::VectorXd unused = Eigen::VectorXd::Zero(f.size());
+        pa.fill(unused);
+        t_aux = now() - t;
+        std::printf("cg/%s: preconditioner operator assembled in %.3f s (upper-triangle nonzeros %ld)\n", pc, t_aux,
+                    long(pa.matrix().nonZeros()));
+        s->set_auxiliary(pa.take_matrix());
+      }
       Eigen::VectorXd x;
       try {
         SolveStats st = s->solve(k, Storage::upper, f, x);
         report((std::string("cg/") + pc).c_str(), st, x);
+        if (t_aux > 0) std::printf("         with the operator's assembly: %.3f s\n", t_aux + st.factor_seconds + st.solve_seconds);
+        if (direct) std::printf("         tip u_z relative to the direct solve: %.2e\n", tip_uz / direct_uz - 1);
       } catch (const std::exception& e) {
         std::printf("cg/%s failed: %s\n", pc, e.what());
       }

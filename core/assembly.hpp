@@ -7,10 +7,16 @@
 
 namespace peribeam {
 
+/// Which element-wise operator a SystemAssembler assembles.
+enum class Operator {
+  stiffness,       ///< K: Body::element_matrix
+  preconditioner,  ///< P ≈ K: Body::preconditioner_element_matrix (see Body)
+};
+
 /// Assembles K (upper triangle, free equations only) and the lifting of prescribed values.
 class SystemAssembler {
  public:
-  explicit SystemAssembler(const DofMap& dofs);
+  explicit SystemAssembler(const DofMap& dofs, Operator op = Operator::stiffness);
   /// Builds the sparsity pattern from every body's element connectivity (values zero).
   void build_pattern(bool show_progress = false);
   /// Fills K from the element matrices; adds −K_fc·u_c (prescribed values) to `rhs` (free size).
@@ -24,6 +30,7 @@ class SystemAssembler {
 
  private:
   const DofMap& dofs_;
+  Operator op_;
   // Element connectivity in global node numbers (CSR), cached from the bodies.
   std::vector<std::size_t> elem_ptr_, elem_nodes_;
   std::vector<std::pair<const Body*, std::size_t>> elem_body_;

@@ -54,6 +54,17 @@ class Body : public SceneObject {
   virtual void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const = 0;
   /// Stiffness of element e, 3n × 3n, symmetric. Called concurrently from several threads.
   virtual void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const = 0;
+  /// A cheaper operator P ≈ K with sparser coupling, given element by element like the stiffness,
+  /// for preconditioned CG (preconditioner: bond_factor). It must be symmetric positive semi-definite
+  /// with the stiffness's rigid modes only, and spectrally close to K (c₁ P <= K <= c₂ P).
+  /// Default: the stiffness itself (P = K).
+  virtual std::size_t preconditioner_element_count() const { return element_count(); }
+  /// Nodes of preconditioner element e (body-local).
+  virtual void preconditioner_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const {
+    element_nodes(e, nodes);
+  }
+  /// Matrix of preconditioner element e, 3n × 3n, symmetric. Called concurrently.
+  virtual void preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const { element_matrix(e, ke); }
   /// True when x lies in the body's material (within tol).
   virtual bool contains(const Vec3& x, double tol) const = 0;
   /// Interpolation weights at x; throws InputError when x is outside the body.

@@ -63,7 +63,7 @@ SparseMatrix parallel_product(const SparseMatrix& a, const SparseMatrix& b) {
 
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
                                       const std::vector<MultiPointConstraint>& mpcs, LinearSolver& solver,
-                                      ConstraintMethod method) {
+                                      ConstraintMethod method, const SparseMatrix* p) {
   const std::size_t n = dofs.free_count();
   ConstrainedSolution out;
   out.method = method;
@@ -105,6 +105,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   if (rows.empty()) {
     std::vector<std::size_t> map(n);
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
+    if (p) solver.set_auxiliary(*p);
     try {
       out.stats = solver.solve(k, Storage::upper, f, u_free);
     } catch (const SingularMatrixError& e) {
@@ -124,12 +125,6 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     // One symmetric permutation to [R; S] (R keeps its order) gives every block in a single pass.
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, SparseIndex> perm(static_cast<Eigen::Index>(n));
     for (std::size_t e = 0; e < n; ++e) perm.indices()[e] = red[e] >= 0 ? red[e] : nr + slave_row[e];
-    SparseMatrix kp(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    kp = k.selfadjointView<Eigen::Upper>().twistedBy(perm);
-    SparseMatrix krr = SparseMatrix(kp.topLeftCorner(nr, nr)).triangularView<Eigen::Upper>();
-    const SparseMatrix ksr = kp.bottomLeftCorner(static_cast<Eigen::Index>(ns), nr);
-    const SparseMatrix kss = kp.bottomRightCorner(static_cast<Eigen::Index>(ns), static_cast<Eigen::Index>(ns));
-    kp = SparseMatrix();
     std::vector<Triplet> tw;
     Eigen::VectorXd c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ns));
     for (std::size_t i = 0; i < ns; ++i) {
@@ -139,11 +134,27 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     SparseMatrix w(static_cast<Eigen::Index>(ns), nr);
     w.setFromTriplets(tw.begin(), tw.end());
     const SparseMatrix wt = w.transpose();
-    const SparseMatrix wk = parallel_product(wt, ksr);
-    const SparseMatrix corr =
-        SparseMatrix(wk + SparseMatrix(wk.transpose())) + parallel_product(wt, parallel_product(kss, w));
-    SparseMatrix kr = krr + SparseMatrix(corr.triangularView<Eigen::Upper>());
-    krr = SparseMatrix();
+    // K_red (upper) of a matrix in K's layout; K_SR and K_SS are kept for the right-hand side.
+    SparseMatrix ksr, kss;
+    auto reduce = [&](const SparseMatrix& m, bool keep_blocks) {
+      SparseMatrix mp(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+      mp = m.selfadjointView<Eigen::Upper>().twistedBy(perm);
+      SparseMatrix mrr = SparseMatrix(mp.topLeftCorner(nr, nr)).triangularView<Eigen::Upper>();
+      SparseMatrix msr = mp.bottomLeftCorner(static_cast<Eigen::Index>(ns), nr);
+      SparseMatrix mss = mp.bottomRightCorner(static_cast<Eigen::Index>(ns), static_cast<Eigen::Index>(ns));
+      mp = SparseMatrix();
+      const SparseMatrix wk = parallel_product(wt, msr);
+      const SparseMatrix corr =
+          SparseMatrix(wk + SparseMatrix(wk.transpose())) + parallel_product(wt, parallel_product(mss, w));
+      SparseMatrix out_m = mrr + SparseMatrix(corr.triangularView<Eigen::Upper>());
+      if (keep_blocks) {
+        ksr = std::move(msr);
+        kss = std::move(mss);
+      }
+      return out_m;
+    };
+    SparseMatrix kr = reduce(k, true);
+    if (p) solver.set_auxiliary(reduce(*p, false));
     Eigen::VectorXd fs(ns), fr(nr);
     for (std::size_t i = 0; i < ns; ++i) fs[i] = f[rows[i].slave];
     for (std::size_t e = 0; e < n; ++e)

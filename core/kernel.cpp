@@ -247,11 +247,26 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   const double t_fill = now_seconds();
   assembler.fill(f, progress);
   const double fill_seconds = now_seconds() - t_fill;
+  // The auxiliary operator of a preconditioner that asks for one (cg with bond_factor).
+  SparseMatrix aux;
+  double aux_seconds = 0;
+  if (solver->wants_auxiliary()) {
+    say(2, "assembling the preconditioner operator");
+    const double t_aux = now_seconds();
+    SystemAssembler pa(dofs, Operator::preconditioner);
+    pa.build_pattern(progress);
+    Eigen::VectorXd unused = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.free_count()));
+    pa.fill(unused, progress);
+    aux = pa.take_matrix();
+    aux_seconds = now_seconds() - t_aux;
+  }
 
   clock.start("solve");
   say(2, "stage solve");
   if (dofs.free_count() == 0) throw InputError("every dof is fixed: nothing to solve");
-  run.solution = solve_constrained(dofs, assembler.matrix(), f, mpcs, *solver, method);
+  const std::size_t aux_nnz = aux.nonZeros();
+  run.solution = solve_constrained(dofs, assembler.matrix(), f, mpcs, *solver, method, aux.rows() ? &aux : nullptr);
+  aux = SparseMatrix();
 
   clock.start("post");
   say(2, "stage post");
@@ -304,6 +319,8 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
                    {"pattern_seconds", pattern_seconds},
                    {"fill_seconds", fill_seconds},
                    {"matrix_nnz", assembler.matrix().nonZeros()}};
+  if (solver->wants_auxiliary())
+    r["assembly"]["preconditioner_operator"] = {{"seconds", aux_seconds}, {"matrix_nnz", aux_nnz}};
   r["loads"] = {{"count", loads.size()}, {"applied_force", vec_json(applied)}};
   nlohmann::json probes_json = nlohmann::json::object();
   for (const auto& pa : probes) {

@@ -45,6 +45,11 @@ class LinearSolver : public SceneObject {
   /// "backward_error" or "relative_residual": what tolerance() bounds.
   virtual const char* tolerance_kind() const { return "backward_error"; }
   void set_tolerance(double t) { tolerance_ = t; }
+  /// True when solve() preconditions with an auxiliary matrix P ≈ A that the caller assembles
+  /// (Operator::preconditioner) and hands over with set_auxiliary before each solve.
+  virtual bool wants_auxiliary() const { return false; }
+  /// P for the next solve: upper triangle, the same unknowns as A. Consumed by that solve.
+  virtual void set_auxiliary(SparseMatrix p) {}
   /// Name used in results.json.
   virtual std::string kind() const = 0;
 
@@ -57,7 +62,9 @@ class LinearSolver : public SceneObject {
 std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering = "auto");
 /// UMFPACK LU (any nonsingular matrix).
 std::unique_ptr<LinearSolver> make_umfpack_solver();
-/// Conjugate gradients with a Jacobi ("jacobi") or incomplete Cholesky ("ichol") preconditioner.
+/// Conjugate gradients preconditioned by Jacobi ("jacobi"), incomplete Cholesky ("ichol") or the
+/// CHOLMOD factor of the auxiliary operator ("bond_factor": Body::preconditioner_element_matrix —
+/// PD bodies' bond part, every other body's own stiffness).
 std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
                                              long max_iterations);
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/linear_solver.hpp"
 
@@ -77,6 +78,96 @@ cholmod_sparse view(const SparseMatrix& a, int stype) {
   return m;
 }
 
+/// A CHOLMOD supernodal Cholesky factor of a symmetric matrix handed in as its upper triangle.
+class CholmodFactor {
+ public:
+  CholmodFactor() {
+    cholmod_l_start(&c_);
+    c_.supernodal = CHOLMOD_SUPERNODAL;
+    c_.print = 0;
+    c_.error_handler = nullptr;
+  }
+  ~CholmodFactor() {
+    if (l_) cholmod_l_free_factor(&l_, &c_);
+    cholmod_l_finish(&c_);
+  }
+  CholmodFactor(const CholmodFactor&) = delete;
+  CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+  /// Orders ("auto", "amd", "metis", "nesdis"), analyses and factors `upper` (compressed); records
+  /// analysis time, flops, factor time, size, memory and rcond in st. Throws SingularMatrixError
+  /// (with the failing equation) for indefinite or numerically singular matrices.
+  void factor(const SparseMatrix& upper, const std::string& ordering, double singular_rcond, SolveStats& st) {
+    if (ordering != "auto") {
+      // One ordering only; nested dissection pays on 3D particle grids (less fill than AMD).
+      c_.nmethods = 1;
+      c_.method[0].ordering = ordering == "amd" ? CHOLMOD_AMD : ordering == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
+      c_.postorder = 1;
+    }
+    cholmod_sparse m = view(upper, 1);
+    auto t0 = Clock::now();
+    l_ = cholmod_l_analyze(&m, &c_);
+    if (!l_ || c_.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
+    st.analyze_seconds = seconds_since(t0);
+    st.factor_flops = c_.fl;
+    cholmod_l_factorize(&m, l_, &c_);
+    st.factor_seconds = seconds_since(t0);
+    if (c_.status == CHOLMOD_NOT_POSDEF) {
+      long col = static_cast<long>(l_->minor);
+      long orig = l_->Perm && col < static_cast<long>(l_->n) ? static_cast<SparseIndex*>(l_->Perm)[col] : -1;
+      throw SingularMatrixError("cholmod: the matrix is not positive definite (zero or negative pivot at equation " +
+                                    std::to_string(orig) + ")",
+                                orig);
+    }
+    if (c_.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c_.status) + ")");
+    // CHOLMOD's estimate is (min diag L / max diag L)²: cheap and rough, reported so
+    // that ill-conditioned (slender, high-order, high-contrast) models show how close they are.
+    const double rcond = cholmod_l_rcond(l_, &c_);
+    st.rcond = rcond;
+    if (!(rcond > singular_rcond)) {
+      // Locate the smallest pivot: it sits on (one of) the dofs that nothing holds.
+      long where = -1;
+      if (cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, l_, &c_)) {
+        const auto* lp = static_cast<const SuiteSparse_long*>(l_->p);
+        const auto* lx = static_cast<const double*>(l_->x);
+        const auto* perm = static_cast<const SuiteSparse_long*>(l_->Perm);
+        double smallest = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < l_->n; ++j)
+          if (std::abs(lx[lp[j]]) < smallest) {
+            smallest = std::abs(lx[lp[j]]);
+            where = perm ? static_cast<long>(perm[j]) : static_cast<long>(j);
+          }
+      }
+      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) +
+                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) + ")",
+                                where);
+    }
+    st.factor_nnz = c_.lnz;
+    st.factor_mib = static_cast<double>(c_.memory_usage) / (1024.0 * 1024.0);
+  }
+
+  /// x = A⁻¹ rhs with the factor.
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
+    cholmod_dense bd{};
+    bd.nrow = rhs.size();
+    bd.ncol = 1;
+    bd.nzmax = rhs.size();
+    bd.d = rhs.size();
+    bd.x = const_cast<double*>(rhs.data());
+    bd.xtype = CHOLMOD_REAL;
+    bd.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, l_, &bd, &c_);
+    if (!xd) throw NumericalError("cholmod: solve failed");
+    Eigen::VectorXd out = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), rhs.size());
+    cholmod_l_free_dense(&xd, &c_);
+    return out;
+  }
+
+ private:
+  cholmod_common c_;
+  cholmod_factor* l_ = nullptr;
+};
+
 class CholmodSolver : public LinearSolver {
  public:
   explicit CholmodSolver(std::string ordering) : ordering_(std::move(ordering)) {}
@@ -95,84 +186,12 @@ class CholmodSolver : public LinearSolver {
     }
     SparseMatrix a = a_in;
     a.makeCompressed();
-    cholmod_common c;
-    cholmod_l_start(&c);
-    c.supernodal = CHOLMOD_SUPERNODAL;
-    if (ordering_ != "auto") {
-      // One ordering only; nested dissection pays on 3D particle grids (less fill than AMD).
-      c.nmethods = 1;
-      c.method[0].ordering = ordering_ == "amd" ? CHOLMOD_AMD : ordering_ == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
-      c.postorder = 1;
-    }
-    c.print = 0;
-    c.error_handler = nullptr;
-    struct Finish {
-      cholmod_common* c;
-      cholmod_factor* l = nullptr;
-      ~Finish() {
-        if (l) cholmod_l_free_factor(&l, c);
-        cholmod_l_finish(c);
-      }
-    } guard{&c};
     // Upper storage: stype = 1; full symmetric: stype = 1 reads its upper part only.
     (void)storage;
-    cholmod_sparse m = view(a, 1);
-    auto t0 = Clock::now();
-    guard.l = cholmod_l_analyze(&m, &c);
-    if (!guard.l || c.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
-    st.analyze_seconds = seconds_since(t0);
-    st.factor_flops = c.fl;
-    cholmod_l_factorize(&m, guard.l, &c);
-    st.factor_seconds = seconds_since(t0);
-    if (c.status == CHOLMOD_NOT_POSDEF) {
-      long col = static_cast<long>(guard.l->minor);
-      long orig = guard.l->Perm && col < static_cast<long>(guard.l->n) ? static_cast<SparseIndex*>(guard.l->Perm)[col] : -1;
-      throw SingularMatrixError("cholmod: the matrix is not positive definite (zero or negative pivot at equation " +
-                                    std::to_string(orig) + ")",
-                                orig);
-    }
-    if (c.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c.status) + ")");
-    // CHOLMOD's estimate is (min diag L / max diag L)²: cheap and rough, reported so
-    // that ill-conditioned (slender, high-order, high-contrast) models show how close they are.
-    double rcond = cholmod_l_rcond(guard.l, &c);
-    st.rcond = rcond;
-    if (!(rcond > singular_rcond_)) {
-      // Locate the smallest pivot: it sits on (one of) the dofs that nothing holds.
-      long where = -1;
-      if (cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, guard.l, &c)) {
-        const auto* lp = static_cast<const SuiteSparse_long*>(guard.l->p);
-        const auto* lx = static_cast<const double*>(guard.l->x);
-        const auto* perm = static_cast<const SuiteSparse_long*>(guard.l->Perm);
-        double smallest = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < guard.l->n; ++j)
-          if (std::abs(lx[lp[j]]) < smallest) {
-            smallest = std::abs(lx[lp[j]]);
-            where = perm ? static_cast<long>(perm[j]) : static_cast<long>(j);
-          }
-      }
-      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) +
-                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) + ")",
-                                where);
-    }
-    st.factor_nnz = c.lnz;
-    st.factor_mib = static_cast<double>(c.memory_usage) / (1024.0 * 1024.0);
-
+    CholmodFactor factor;
+    factor.factor(a, ordering_, singular_rcond_, st);
     auto t1 = Clock::now();
-    auto solve_with_factor = [&](const Eigen::VectorXd& rhs) {
-      cholmod_dense bd{};
-      bd.nrow = rhs.size();
-      bd.ncol = 1;
-      bd.nzmax = rhs.size();
-      bd.d = rhs.size();
-      bd.x = const_cast<double*>(rhs.data());
-      bd.xtype = CHOLMOD_REAL;
-      bd.dtype = CHOLMOD_DOUBLE;
-      cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, guard.l, &bd, &c);
-      if (!xd) throw NumericalError("cholmod: solve failed");
-      Eigen::VectorXd out = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), rhs.size());
-      cholmod_l_free_dense(&xd, &c);
-      return out;
-    };
+    auto solve_with_factor = [&](const Eigen::VectorXd& rhs) { return factor.solve(rhs); };
     x = solve_with_factor(b);
     st.residual = refine(a, Storage::upper, b, x, solve_with_factor, *this, st);
     st.solve_seconds = seconds_since(t1);
@@ -248,6 +267,20 @@ class UmfpackSolver : public LinearSolver {
   double singular_rcond_ = 1e-15;
 };
 
+/// Eigen preconditioner interface over a CHOLMOD factor of an auxiliary matrix P ≈ A (built before
+/// the iteration starts; compute() has nothing left to do).
+struct FactorPreconditioner {
+  CholmodFactor* factor = nullptr;
+  template <class M>
+  FactorPreconditioner& analyzePattern(const M&) { return *this; }
+  template <class M>
+  FactorPreconditioner& factorize(const M&) { return *this; }
+  template <class M>
+  FactorPreconditioner& compute(const M&) { return *this; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return factor->solve(r); }
+  Eigen::ComputationInfo info() const { return factor ? Eigen::Success : Eigen::InvalidInput; }
+};
+
 class CgSolver : public LinearSolver {
  public:
   CgSolver(std::string preconditioner, double rel_tol, long max_iter)
@@ -258,6 +291,8 @@ class CgSolver : public LinearSolver {
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cg"; }
   const char* tolerance_kind() const override { return "relative_residual"; }
+  bool wants_auxiliary() const override { return preconditioner_ == "bond_factor"; }
+  void set_auxiliary(SparseMatrix p) override { auxiliary_ = std::move(p); }
 
   template <class Cg>
   void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {
@@ -297,7 +332,30 @@ class CgSolver : public LinearSolver {
     }
     if (a->diagonal().minCoeff() <= 0)
       throw NumericalError("cg: the matrix has a zero or negative diagonal entry (unconstrained dof?)");
-    if (preconditioner_ == "ichol") {
+    if (preconditioner_ == "bond_factor") {
+      if (auxiliary_.rows() != a->rows())
+        throw std::logic_error("cg/bond_factor: no preconditioner matrix of the system's size was set");
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, FactorPreconditioner> cg;
+      CholmodFactor factor;
+      SolveStats pst;
+      auto t0 = Clock::now();
+      auxiliary_.makeCompressed();
+      try {
+        factor.factor(auxiliary_, "auto", 1e-15, pst);
+      } catch (const SingularMatrixError& e) {
+        throw SingularMatrixError(std::string("cg/bond_factor: the preconditioner ") + e.what(), e.column());
+      }
+      auxiliary_ = SparseMatrix();  // CHOLMOD holds what it needs; free the memory for the iteration
+      const double setup = seconds_since(t0);
+      cg.preconditioner().factor = &factor;
+      run(cg, *a, b, x, st);
+      st.factor_seconds += setup;
+      st.analyze_seconds = pst.analyze_seconds;
+      st.factor_flops = pst.factor_flops;
+      st.factor_nnz = pst.factor_nnz;
+      st.factor_mib = pst.factor_mib;
+      st.rcond = pst.rcond;
+    } else if (preconditioner_ == "ichol") {
       Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<SparseIndex>>> cg;
       run(cg, *a, b, x, st);
       st.factor_mib = static_cast<double>(a->nonZeros()) * 16 / (1024.0 * 1024.0);
@@ -315,6 +373,7 @@ class CgSolver : public LinearSolver {
   std::string preconditioner_;
   double rel_tol_;
   long max_iter_;
+  SparseMatrix auxiliary_;
 };
 
 }  // namespace

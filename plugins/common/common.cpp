@@ -162,7 +162,10 @@ void register_plugin(Registry& reg) {
   }
   {
     Schema s;
-    s.optional("preconditioner", ParamType::choice, std::string("jacobi"), "preconditioner").choices = {"jacobi", "ichol"};
+    s.optional("preconditioner", ParamType::choice, std::string("jacobi"),
+               "jacobi (diagonal), ichol (incomplete Cholesky) or bond_factor (Cholesky factor of the PD bodies' "
+               "bond part, range δ instead of 2δ; other bodies' own stiffness)")
+        .choices = {"jacobi", "ichol", "bond_factor"};
     s.optional("tolerance", ParamType::real, 1e-10,
                "relative residual ‖Ax−b‖/‖b‖ at which the iteration stops (10× this is accepted)")
         .in_range(0.0, 1.0, true, true);

@@ -102,31 +102,32 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
   if (opt_.surface_correction) correction_ = surface_correction(model_);
   if (opt_.affine_correction && !opt_.bond_based) affine_particles_ = affine_correction(model_);
   component_ = bond_components(families_, components_);
-  if (opt_.bond_based)
-    for (std::size_t i = 0; i < grid_.size(); ++i)
-      for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
-        if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
+  // Bond pairs: the elements of bond-based bodies and of every body's preconditioner operator.
+  for (std::size_t i = 0; i < grid_.size(); ++i)
+    for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
+      if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
 }
 
 void PdBody::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const {
   nodes.clear();
-  if (opt_.bond_based) {
-    nodes.push_back(pairs_[e].first);
-    nodes.push_back(families_.neighbour[pairs_[e].second]);
-    return;
-  }
+  if (opt_.bond_based) return preconditioner_element_nodes(e, nodes);
   nodes.push_back(e);
   for (std::size_t k = families_.offset[e]; k < families_.offset[e + 1]; ++k) nodes.push_back(families_.neighbour[k]);
 }
 
 void PdBody::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
-  if (opt_.bond_based) {
-    Eigen::Matrix<double, 6, 6> k6;
-    bond_pair_stiffness(model_, pairs_[e].first, pairs_[e].second, k6);
-    ke = k6;
-    return;
-  }
+  if (opt_.bond_based) return preconditioner_element_matrix(e, ke);
   family_stiffness(model_, e, ke);
+}
+
+void PdBody::preconditioner_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const {
+  nodes.assign({pairs_[e].first, families_.neighbour[pairs_[e].second]});
+}
+
+void PdBody::preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
+  Eigen::Matrix<double, 6, 6> k6;
+  bond_pair_stiffness(model_, pairs_[e].first, pairs_[e].second, k6);
+  ke = k6;
 }
 
 long PdBody::particle_at(const Vec3& x, double tol) const {

@@ -50,6 +50,15 @@ class PdBody : public Body, public ParticleSet {
   std::size_t element_count() const override { return opt_.bond_based ? pairs_.size() : grid_.size(); }
   void element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
   void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
+  /// P = the bond part of the stiffness, one element per bond pair (see preconditioner_element_matrix).
+  std::size_t preconditioner_element_count() const override { return pairs_.size(); }
+  void preconditioner_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
+  /// Bond pair e's term of P = Σ_i V_i (α_i/2) Σ_j s_ij e_ij² (pd::bond_pair_stiffness): the OSB
+  /// energy without its dilatation coupling, whose range is δ instead of 2δ (a 3–4× smaller factor).
+  /// OSB's energy is P plus (K_b/2 − 5μ/6)·Σ V_i θ_i² (affine families: P plus a 6 × 6 form in the
+  /// least-squares strain), so in the bulk (1 − 2ν)-free bounds hold: 0.8 P <= K <= P at ν = 0.2,
+  /// P <= K <= 1.3 P at ν = 0.3 (see docs/pd.md "Solvers").
+  void preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
   bool contains(const Vec3& x, double tol) const override;
   Basis basis_at(const Vec3& x) const override;
   std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;
@@ -84,7 +93,7 @@ class PdBody : public Body, public ParticleSet {
   Model model_;
   CorrectionReport correction_;
   std::size_t affine_particles_ = 0;  // families given the affine-exact energy
-  std::vector<std::pair<std::uint32_t, std::size_t>> pairs_;  // bond-based: (i, bond index of i → j > i)
+  std::vector<std::pair<std::uint32_t, std::size_t>> pairs_;  // bond pairs: (i, bond index of i → j > i)
   std::unordered_map<long long, std::uint32_t> by_index_;      // grid index key → particle
   std::size_t bonds_cut_ = 0, components_ = 0;
   std::vector<std::uint32_t> component_;

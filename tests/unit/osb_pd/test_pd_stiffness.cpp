@@ -36,14 +36,21 @@ ParticleGrid random_grid(unsigned seed) {
   return g;
 }
 
-Eigen::MatrixXd dense_stiffness(const PdBody& b) {
+/// The assembled stiffness K, or with `preconditioner` the operator P of the bond_factor preconditioner.
+Eigen::MatrixXd dense_stiffness(const PdBody& b, bool preconditioner = false) {
   const Eigen::Index n = static_cast<Eigen::Index>(b.dof_count());
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
   std::vector<std::size_t> nodes;
   Eigen::MatrixXd ke;
-  for (std::size_t e = 0; e < b.element_count(); ++e) {
-    b.element_nodes(e, nodes);
-    b.element_matrix(e, ke);
+  const std::size_t count = preconditioner ? b.preconditioner_element_count() : b.element_count();
+  for (std::size_t e = 0; e < count; ++e) {
+    if (preconditioner) {
+      b.preconditioner_element_nodes(e, nodes);
+      b.preconditioner_element_matrix(e, ke);
+    } else {
+      b.element_nodes(e, nodes);
+      b.element_matrix(e, ke);
+    }
     for (std::size_t a = 0; a < nodes.size(); ++a)
       for (std::size_t c = 0; c < nodes.size(); ++c)
         k.block<3, 3>(3 * Eigen::Index(nodes[a]), 3 * Eigen::Index(nodes[c])) += ke.block<3, 3>(3 * Eigen::Index(a), 3 * Eigen::Index(c));
@@ -176,6 +183,54 @@ TEST(PdStiffness, QuarterPoissonRatioOsbEqualsBondBased) {
       // Equal to round-off: K_b − 5μ/3 = 0 at ν = 1/4 (relative 1e-12 of the largest entry).
       EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-12 * a.cwiseAbs().maxCoeff());
     }
+}
+
+// The bond_factor preconditioner P is OSB without the dilatation coupling. Per family, with
+// s_j = ω β V_j, Σ s_j r_j e_j = (m/3) θ and Σ s_j r_j² = m, so W = P_i + (K_b/2 − 5μ/6) θ², and by
+// Cauchy–Schwarz θ² <= (9/m) Σ s_j e_j² = (6/(5μ)) P_i. Hence every eigenvalue of P⁻¹K lies between 1
+// and ρ = 3K_b/(5μ) = 2(1+ν)/(5(1−2ν)), whatever the family (truncated, partial volumes, cracked,
+// either influence function). Checked on the clamped random grids (dense generalized eigenproblem).
+TEST(PdStiffness, BondPreconditionerBoundsTheStiffness) {
+  unsigned seed = 40;
+  for (double nu : {0.0, 0.2, 0.25, 0.3, 0.45})
+    for (Influence in : {Influence::one, Influence::inverse_distance})
+      for (bool partial : {false, true}) {
+        PdOptions o;
+        o.youngs_modulus = 70e3;
+        o.poisson_ratio = nu;
+        o.horizon = 2.0;
+        o.influence = in;
+        o.partial_volumes = partial;
+        if (partial) o.cracks.push_back(polygon_crack({Vec3(2.5, -1, -1), Vec3(2.5, 1.5, -1), Vec3(2.5, 1.5, 5), Vec3(2.5, -1, 5)}, "c"));
+        std::unique_ptr<PdBody> bp;
+        while (!bp) {
+          try {
+            bp = std::make_unique<PdBody>("pc", random_grid(seed++), o);
+          } catch (const PdInputError&) {
+          }
+        }
+        const PdBody& b = *bp;
+        const Eigen::MatrixXd k = dense_stiffness(b), p = dense_stiffness(b, true);
+        // Clamp the particles at x = 0 (a full lattice plane through the core is not guaranteed, so
+        // take every particle with x = 0 and check that it holds the rigid modes).
+        std::vector<Eigen::Index> free;
+        for (std::size_t q = 0; q < b.node_count(); ++q)
+          if (b.particle_positions()[q][0] > 0.5)
+            for (int c = 0; c < 3; ++c) free.push_back(Eigen::Index(3 * q + c));
+        const Eigen::MatrixXd kf = k(free, free), pf = p(free, free);
+        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(kf, pf, Eigen::EigenvaluesOnly);
+        ASSERT_EQ(ges.info(), Eigen::Success) << "P is not positive definite on the clamped grid";
+        const double rho = 2 * (1 + nu) / (5 * (1 - 2 * nu));
+        const double lo = std::min(1.0, rho), hi = std::max(1.0, rho);
+        const Eigen::VectorXd ev = ges.eigenvalues();
+        EXPECT_GE(ev.minCoeff(), lo * (1 - 1e-9)) << "nu " << nu << " influence " << int(in) << " partial " << partial;
+        EXPECT_LE(ev.maxCoeff(), hi * (1 + 1e-9)) << "nu " << nu << " influence " << int(in) << " partial " << partial;
+        // And P is not K in disguise: off ν = 1/4 the spectrum nearly spans the bound (pure dilatation).
+        if (std::abs(nu - 0.25) > 1e-12)
+          EXPECT_GT(ev.maxCoeff() - ev.minCoeff(), 0.9 * (hi - lo));
+        else
+          EXPECT_LE((k - p).cwiseAbs().maxCoeff(), 1e-12 * k.cwiseAbs().maxCoeff());
+      }
 }
 
 TEST(PdStiffness, AffineFieldPatchTest) {
