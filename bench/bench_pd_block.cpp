@@ -1,7 +1,7 @@
 // Benchmark (issue 4, Performance): the PD block of the seed-like I-beam — the whole section of
 // DESIGN §8 over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
 // Prints the neighbour search, pattern + fill (assembly), CHOLMOD and CG solve times and peak memory.
-// Usage: bench_pd_block [--no-direct] [--no-cg] [--ichol] [--bond-based] [--layers N] [--horizon-factor F]
+// Usage: bench_pd_block [--no-direct] [--no-cg] [--ichol] [--bond-based] [--affine] [--layers N] [--horizon-factor F]
 //                       [--ordering auto|amd|metis|nesdis]
 // CG runs with the bond-factor preconditioner (to 1e-10) and Jacobi (to 1e-8); --ichol adds incomplete
 // Cholesky (≈ 9 min on the full block).
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   int layers = 201;
   double factor = 2.0;
   std::string ordering = "auto";
-  bool bond_based = false, ichol = false;
+  bool bond_based = false, ichol = false, affine = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-direct")) direct = false;
     else if (!std::strcmp(argv[i], "--no-cg")) cg = false;
@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--ordering") && i + 1 < argc) ordering = argv[++i];
     else if (!std::strcmp(argv[i], "--bond-based")) bond_based = true;
     else if (!std::strcmp(argv[i], "--ichol")) ichol = true;
+    else if (!std::strcmp(argv[i], "--affine")) affine = true;
   }
   double t = now();
   ParticleGrid grid = grid_in_extruded_section({1.0, std::nullopt}, i_section(), {}, 399.5, 399.5 + layers);
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   o.youngs_modulus = 75000;
   o.poisson_ratio = 0.2;
   o.horizon = factor;
+  o.affine_correction = affine;
   if (bond_based) {
     o.bond_based = true;
     o.poisson_ratio = 0.25;

@@ -305,11 +305,25 @@ class CgSolver : public LinearSolver {
       throw NumericalError("cg: the preconditioner could not be built (indefinite or singular matrix?)");
     auto t1 = Clock::now();
     x = cg.solve(b);
-    st.solve_seconds = seconds_since(t1);
     st.iterations = cg.iterations();
-    if (cg.info() != Eigen::Success || !x.allFinite())
-      throw NumericalError("cg: no convergence to " + sci(rel_tol_) + " in " + std::to_string(cg.iterations()) +
-                           " iterations (estimated error " + sci(cg.error()) +
+    const bool converged = cg.info() == Eigen::Success;
+    const double estimated_error = cg.error();
+    // CG updates its residual recursively; on ill-conditioned systems (slender beams, coupled
+    // models) that drifts from b − A x. Restart from the true residual while it is above the
+    // tolerance and the restart still gains (a strong preconditioner needs few iterations for it).
+    double res = relative_residual(a, Storage::upper, x, b);
+    for (int restart = 0; restart < 3 && converged && res > rel_tol_; ++restart) {
+      Eigen::VectorXd x2 = cg.solveWithGuess(b, x);
+      st.iterations += cg.iterations();
+      const double res2 = relative_residual(a, Storage::upper, x2, b);
+      if (!(res2 < res)) break;
+      x = std::move(x2);
+      res = res2;
+    }
+    st.solve_seconds = seconds_since(t1);
+    if (!converged || !x.allFinite())
+      throw NumericalError("cg: no convergence to " + sci(rel_tol_) + " in " + std::to_string(st.iterations) +
+                           " iterations (estimated error " + sci(estimated_error) +
                            "); the matrix may be singular (missing constraint?) or badly conditioned");
   }
 

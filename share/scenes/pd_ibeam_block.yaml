@@ -1,8 +1,10 @@
 # The PD block of the seed-like I-beam alone (DESIGN.md §8): the whole I-section (369 particles per
 # layer at Δx = 1 mm, δ = 2 mm) extruded over y ∈ [399.5, 600.5] — 201 layers, 74169 particles,
 # 222507 DOFs, as in ibeam_l9_pd.yaml. Clamped over the first two layers (one horizon), 30 N in −z
-# spread over the last layer. A scaling benchmark (share/bench/pd_block.yaml) varies the length;
-# Jacobi-preconditioned CG keeps memory low (CHOLMOD needs ≈ 6.3 GB at this size).
+# spread over the last layer. A scaling benchmark (share/bench/pd_block.yaml) varies the length.
+# CG preconditioned by the CHOLMOD factor of the bond part (range δ instead of 2δ; eigenvalues of
+# P⁻¹K in [0.8, 1] at ν = 0.2) converges in ≈ 9 iterations: ≈ 15 s and 2.4 GB, where CHOLMOD on K
+# needs ≈ 50 s and 6.3 GB (docs/pd.md, "Solvers").
 title: I-beam PD block (201 layers)
 materials:
   al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
@@ -17,4 +19,4 @@ loads:
   - {type: distributed_force, body: block, at: {y: [599.5, 600.5]}, total_force: [0, 0, -30]}
 probes:
   tip: {at: [0, 600, 0], body: block}
-solver: {type: cg, preconditioner: jacobi, tolerance: 1e-8}
+solver: {type: cg, preconditioner: bond_factor, tolerance: 1e-10}

@@ -57,6 +57,30 @@ loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 10,
   EXPECT_GT(u[3 * (4 * 8 * 4 - 1) + 1], 0);
 }
 
+// The bond_factor preconditioner on a whole PD scene: the same displacements as CHOLMOD, in the few
+// iterations its spectral bound (κ(P⁻¹K) <= 1/0.8 at ν = 0.2, see the stiffness test) predicts,
+// with or without the surface corrections.
+TEST(PdScenes, BondFactorCgMatchesTheDirectSolve) {
+  const std::string rest = R"(
+constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]
+loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 3, -10]}]
+)";
+  for (const char* corr : {"none", "energy", "affine"}) {
+    std::string body = kBlock;
+    body.insert(body.size() - 1, std::string(", surface_correction: ") + corr);
+    RunResult d, c;
+    ASSERT_EQ(run_scene(body, rest, &d), "");
+    ASSERT_EQ(run_scene(body, rest + "solver: {type: cg, preconditioner: bond_factor, tolerance: 1e-10}\n", &c), "");
+    EXPECT_EQ(c.results["solver"]["name"], "cg");
+    const Eigen::VectorXd ud = d.body_displacement(*d.bodies[0]), uc = c.body_displacement(*c.bodies[0]);
+    EXPECT_LT((uc - ud).norm() / ud.norm(), 1e-8) << corr;
+    const long it = c.results["solver"]["iterations"].get<long>();
+    std::printf("[ bond_factor CG ] surface_correction %s: %ld iterations to 1e-10\n", corr, it);
+    EXPECT_LE(it, std::string(corr) == "none" ? 12 : 30) << corr;
+    EXPECT_GT(c.results["solver"]["factor_nnz"].get<double>(), 0) << corr;
+  }
+}
+
 TEST(PdScenes, BodyForceResultantIsDensityTimesVolume) {
   RunResult r;
   ASSERT_EQ(run_scene(kBlock, R"(

@@ -107,6 +107,27 @@ TEST(CouplingPatch, EliminationAndSaddlePointAgree) {
   EXPECT_LT(dmax, 1e-8 * lmax);
 }
 
+// CG preconditioned by the factor of the bond part (solver cg, preconditioner bond_factor): under
+// elimination the operator P is reduced with the same W as K; the iteration reaches the direct
+// answer on the affine-corrected, partial-volume block. The tolerance is a relative residual; this
+// slender coupled system's floor is ≈ 1e-10 (the direct solution's own, at backward error 5e-17).
+TEST(CouplingPatch, BondFactorCgUnderEliminationAgreesWithCholmod) {
+  const std::vector<Override> bend{{"loads.0.total_force", "[0, 0, -1]"}};
+  auto cg = bend;
+  cg.push_back({"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-9}"});
+  RunResult d = run(coupled(), bend);
+  RunResult c = run(coupled(), cg);
+  EXPECT_EQ(c.results["solver"]["name"], "cg");
+  EXPECT_EQ(c.results["solver"]["constraint_method"], "eliminate");
+  const double diff = (c.solution.u - d.solution.u).norm() / d.solution.u.norm();
+  const long it = c.results["solver"]["iterations"].get<long>();
+  std::printf("[ bond_factor CG, coupled bar ] %ld iterations to 1e-9, u differs from CHOLMOD's by %.2e\n", it, diff);
+  EXPECT_LT(diff, 1e-7);
+  EXPECT_LE(it, 40);
+  EXPECT_LT(c.results["assembly"]["preconditioner_operator"]["matrix_nnz"].get<double>(),
+            0.6 * c.results["assembly"]["matrix_nnz"].get<double>());
+}
+
 TEST(CouplingPatch, StressContinuityAcrossTheInterface) {
   // σyy and σyz on planes y = y0 across the block, from the PD side as the force-state flux (every
   // bond crossing the plane carries its force state's force, placed where it crosses:

@@ -61,9 +61,9 @@ PdResult run_block(double dx, const char* correction = "none") {
     // (5.5, 39.5, 5.5) is a cell corner at Δx = 0.5: probe a particle instead.
     std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", 5.5 - dx / 2, 39.5 + dx / 2, 5.5 - dx / 2);
     ov.push_back({"probes.tip.at", buf});
-    // 96000 unknowns: incomplete-Cholesky CG takes ~35 s on 2 cores, the direct solve ~100 s
-    // (the same u_z to 7 digits).
-    ov.push_back({"solver", "{type: cg, preconditioner: ichol, tolerance: 1e-9}"});
+    // 96000 unknowns: CG preconditioned by the factor of the bond part (range δ) takes a few
+    // seconds; incomplete Cholesky took ~35 s, the direct solve ~100 s (the same u_z to 7 digits).
+    ov.push_back({"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-9}"});
   }
   auto scene = k.load(test::source_path("share/scenes/pd_cantilever.yaml"), ov);
   RunOptions o;
