@@ -32,7 +32,8 @@ enum class Storage { upper, full };
 /// A sparse linear solver. Fails with NumericalError on singular / indefinite matrices and when the
 /// accuracy check fails: direct solvers check the normwise backward error (the relative residual
 /// ‖Ax−b‖/‖b‖ of an ill-conditioned but sound system is ≈ ε·cond and says little), CG checks the
-/// relative residual it iterated on.
+/// relative residual it iterated on, and accepts a solution at round-off backward error (1e-14)
+/// whose residual sits on that floor.
 class LinearSolver : public SceneObject {
  public:
   /// Solves A x = b. `a` is symmetric stored as its upper triangle (Storage::upper) or general.

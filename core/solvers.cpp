@@ -28,11 +28,19 @@ std::string sci(double v) {
   return o.str();
 }
 
+/// Normwise backward error at which a solution is as good as floating point allows (what iterative
+/// refinement of a direct solve stops at).
+constexpr double kRoundoffBackwardError = 1e-14;
+
 void check_accuracy(const LinearSolver& s, const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
                     const Eigen::VectorXd& b, SolveStats& st) {
   st.backward_error = backward_error(a, storage, x, b);
   const bool by_residual = std::string(s.tolerance_kind()) == "relative_residual";
   const double value = by_residual ? st.residual : st.backward_error;
+  // An ill-conditioned system's relative residual has a floor near ε·cond that no solver goes below
+  // (coupled slender beams: 1e-10 … 1e-9); at round-off backward error the solution is exact for a
+  // matrix within ε of A, so a residual tolerance below that floor is not held against it.
+  if (by_residual && st.backward_error <= kRoundoffBackwardError) return;
   if (!(value <= s.tolerance()))
     throw NumericalError(st.solver + ": " + (by_residual ? "relative residual " : "backward error ") + sci(value) +
                          " exceeds the tolerance " + sci(s.tolerance()) + " (relative residual " + sci(st.residual) +
@@ -47,7 +55,7 @@ double refine(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b, 
               const LinearSolver& s, SolveStats& st) {
   double res = relative_residual(a, storage, x, b);
   // Refine while it pays: stop once the backward error is at round-off level or stalls.
-  for (int step = 0; step < 3 && backward_error(a, storage, x, b) > 1e-14; ++step) {
+  for (int step = 0; step < 3 && backward_error(a, storage, x, b) > kRoundoffBackwardError; ++step) {
     Eigen::VectorXd r = b - (storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
                                                         : Eigen::VectorXd(a * x));
     Eigen::VectorXd x2 = x + solve(r);
@@ -312,7 +320,9 @@ class CgSolver : public LinearSolver {
     // models) that drifts from b − A x. Restart from the true residual while it is above the
     // tolerance and the restart still gains (a strong preconditioner needs few iterations for it).
     double res = relative_residual(a, Storage::upper, x, b);
-    for (int restart = 0; restart < 3 && converged && res > rel_tol_; ++restart) {
+    for (int restart = 0;
+         restart < 3 && converged && res > rel_tol_ && backward_error(a, Storage::upper, x, b) > kRoundoffBackwardError;
+         ++restart) {
       Eigen::VectorXd x2 = cg.solveWithGuess(b, x);
       st.iterations += cg.iterations();
       const double res2 = relative_residual(a, Storage::upper, x2, b);

@@ -167,7 +167,8 @@ void register_plugin(Registry& reg) {
                "bond part, range δ instead of 2δ; other bodies' own stiffness)")
         .choices = {"jacobi", "ichol", "bond_factor"};
     s.optional("tolerance", ParamType::real, 1e-10,
-               "relative residual ‖Ax−b‖/‖b‖ at which the iteration stops (10× this is accepted)")
+               "relative residual ‖Ax−b‖/‖b‖ at which the iteration stops (10× this is accepted, and so is a "
+               "round-off backward error of 1e-14 when an ill-conditioned system's residual cannot go lower)")
         .in_range(0.0, 1.0, true, true);
     s.optional("max_iterations", ParamType::integer, 0L, "iteration limit (0 = 10 × unknowns)").in_range(0.0, std::nullopt);
     reg.add_type<LinearSolver>(Kind::solver, "cg", "preconditioned conjugate gradients (SPD, memory-lean)", s,

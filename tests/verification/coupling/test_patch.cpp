@@ -126,6 +126,13 @@ TEST(CouplingPatch, BondFactorCgUnderEliminationAgreesWithCholmod) {
   EXPECT_LE(it, 40);
   EXPECT_LT(c.results["assembly"]["preconditioner_operator"]["matrix_nnz"].get<double>(),
             0.6 * c.results["assembly"]["matrix_nnz"].get<double>());
+  // Asked for a residual below the floor: accepted once the backward error is at round-off.
+  cg.back() = {"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-12}"};
+  RunResult f = run(coupled(), cg);
+  std::printf("[ bond_factor CG, coupled bar ] tolerance 1e-12: residual %.2e, backward error %.2e\n",
+              f.results["solver"]["residual"].get<double>(), f.results["solver"]["backward_error"].get<double>());
+  EXPECT_LE(f.results["solver"]["backward_error"].get<double>(), 1e-14);
+  EXPECT_LT((f.solution.u - d.solution.u).norm() / d.solution.u.norm(), 1e-9);
 }
 
 TEST(CouplingPatch, StressContinuityAcrossTheInterface) {
