@@ -137,6 +137,18 @@ int list_plugins(const peribeam::Registry& reg) {
   return 0;
 }
 
+/// The one positional argument of a command; otherwise an error that shows what was given (an
+/// empty '' or a stray second path is otherwise easy to miss) and the usage line.
+const std::string& single_argument(const Args& a, const std::string& usage) {
+  if (a.positional.size() == 1 && !a.positional[0].empty()) return a.positional[0];
+  std::string given;
+  for (const auto& p : a.positional) given += (given.empty() ? "" : ", ") + ("'" + p + "'");
+  throw peribeam::InputError((a.positional.empty() ? std::string("missing argument")
+                                                   : "expected one argument, got " + std::to_string(a.positional.size()) +
+                                                         ": " + given) +
+                             "\nusage: " + usage);
+}
+
 int describe_type(const peribeam::Registry& reg, const std::string& name) {
   auto found = reg.find_any(name);
   if (found.empty()) {
@@ -151,9 +163,8 @@ int describe_type(const peribeam::Registry& reg, const std::string& name) {
 }
 
 int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
-  if (a.positional.size() != 1)
-    throw peribeam::InputError(std::string("usage: peribeam ") + (check_only ? "check" : "run") + " SCENE");
-  const std::filesystem::path file = a.positional[0];
+  const std::filesystem::path file =
+      single_argument(a, std::string("peribeam ") + (check_only ? "check" : "run") + " SCENE [-o DIR] [--set KEY=VALUE]...");
   auto t0 = std::chrono::steady_clock::now();
   auto scene = kernel.load(file, a.overrides);
   const double parse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -204,8 +215,7 @@ std::vector<long> vtk_quad_order(const std::vector<int>& cell, int p) {
 }
 
 int section_command(const Args& a, peribeam::Kernel& kernel) {
-  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam section SCENE [-o DIR]");
-  const std::filesystem::path file = a.positional[0];
+  const std::filesystem::path file = single_argument(a, "peribeam section SCENE [-o DIR]");
   auto scene = kernel.load(file, a.overrides);
   if (scene->sections.empty()) throw peribeam::InputError(file.string() + ": the scene defines no sections");
   const std::filesystem::path dir =
@@ -247,8 +257,7 @@ int section_command(const Args& a, peribeam::Kernel& kernel) {
 }
 
 int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
-  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam voxelize SCENE [-o DIR]");
-  const std::filesystem::path file = a.positional[0];
+  const std::filesystem::path file = single_argument(a, "peribeam voxelize SCENE [-o DIR]");
   auto scene = kernel.load(file, a.overrides);
   const std::filesystem::path dir =
       a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
@@ -298,9 +307,8 @@ int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
 }
 
 int bench_command(const Args& a) {
-  if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam bench LADDER [-o DIR] [--slow] [--only NAME,...]");
   peribeam::BenchOptions o;
-  o.ladder = a.positional[0];
+  o.ladder = single_argument(a, "peribeam bench LADDER [-o DIR] [--slow] [--only NAME,...]");
   o.out_dir = a.out_dir.empty() ? std::filesystem::path("results/bench") / o.ladder.stem() : std::filesystem::path(a.out_dir);
   o.exe = std::filesystem::read_symlink("/proc/self/exe");  // each model runs in its own process: its own peak memory
   o.slow = a.slow;
@@ -338,8 +346,7 @@ int main(int argc, char** argv) {
     peribeam::register_outputs(kernel.registry());
     if (a.command == "plugins") return list_plugins(kernel.registry());
     if (a.command == "describe") {
-      if (a.positional.size() != 1) throw peribeam::InputError("usage: peribeam describe TYPE");
-      return describe_type(kernel.registry(), a.positional[0]);
+      return describe_type(kernel.registry(), single_argument(a, "peribeam describe TYPE"));
     }
     if (a.command == "run") return run(a, kernel, false);
     if (a.command == "check") return run(a, kernel, true);

@@ -34,6 +34,14 @@ TEST(Cli, HelpVersionAndUsage) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("unknown command"), std::string::npos);
   EXPECT_EQ(run_peribeam("run --bogus x.yaml").exit_code, 2);
+  // A stray (even empty) extra argument is named, with the usage line.
+  auto extra = run_peribeam("run a.yaml ''");
+  EXPECT_EQ(extra.exit_code, 2);
+  EXPECT_NE(extra.err.find("expected one argument, got 2: 'a.yaml', ''"), std::string::npos) << extra.err;
+  EXPECT_NE(extra.err.find("usage: peribeam run SCENE"), std::string::npos) << extra.err;
+  auto none = run_peribeam("check");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("missing argument"), std::string::npos) << none.err;
 }
 
 TEST(Cli, PluginsAndDescribe) {
