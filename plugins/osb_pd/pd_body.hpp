@@ -54,10 +54,11 @@ class PdBody : public Body, public ParticleSet {
   std::size_t preconditioner_element_count() const override { return pairs_.size(); }
   void preconditioner_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override;
   /// Bond pair e's term of P = Σ_i V_i (α_i/2) Σ_j s_ij e_ij² (pd::bond_pair_stiffness): the OSB
-  /// energy without its dilatation coupling, whose range is δ instead of 2δ (a 3–4× smaller factor).
-  /// OSB's energy is P plus (K_b/2 − 5μ/6)·Σ V_i θ_i² (affine families: P plus a 6 × 6 form in the
-  /// least-squares strain), so in the bulk (1 − 2ν)-free bounds hold: 0.8 P <= K <= P at ν = 0.2,
-  /// P <= K <= 1.3 P at ν = 0.3 (see docs/pd.md "Solvers").
+  /// energy without its dilatation coupling, whose range is δ instead of 2δ (a 7× cheaper factor on
+  /// the seed's block). OSB's energy is P plus (K_b/2 − 5μ/6)·Σ V_i θ_i², and θ_i² <= (6/(5μ)) P_i,
+  /// so min(1, ρ) P <= K <= max(1, ρ) P with ρ = 2(1+ν)/(5(1−2ν)) for every family (without the
+  /// energy correction); affine families add a 6 × 6 form in the least-squares strain instead
+  /// (docs/pd.md, "Solvers").
   void preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
   bool contains(const Vec3& x, double tol) const override;
   Basis basis_at(const Vec3& x) const override;
