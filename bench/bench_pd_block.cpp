@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
       if (s->wants_auxiliary()) {
         // The operator the preconditioner factors: the bond part (one 6 × 6 matrix per bond pair).
         t = now();
-        SystemAssembler pa(dofs, Operator::preconditioner);
+        SystemAssembler pa(dofs, AssembledOperator::preconditioner);
         pa.build_pattern();
         Eigen::VectorXd unused = Eigen::VectorXd::Zero(f.size());
         pa.fill(unused);

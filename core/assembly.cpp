@@ -5,7 +5,7 @@
 
 namespace peribeam {
 
-SystemAssembler::SystemAssembler(const DofMap& dofs, Operator op) : dofs_(dofs), op_(op) {}
+SystemAssembler::SystemAssembler(const DofMap& dofs, AssembledOperator op) : dofs_(dofs), op_(op) {}
 
 void SystemAssembler::build_pattern(bool show_progress) {
   // Cache element connectivity in global node numbers.
@@ -15,7 +15,7 @@ void SystemAssembler::build_pattern(bool show_progress) {
   std::vector<std::size_t> local;
   for (const Body* b : dofs_.bodies()) {
     const std::size_t off = dofs_.node_offset(*b);
-    const bool k = op_ == Operator::stiffness;
+    const bool k = op_ == AssembledOperator::stiffness;
     const std::size_t count = k ? b->element_count() : b->preconditioner_element_count();
     for (std::size_t e = 0; e < count; ++e) {
       if (k) b->element_nodes(e, local);
@@ -120,7 +120,7 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t e = 0; e < n_elems; ++e) {
       const auto [body, local_e] = elem_body_[e];
-      if (op_ == Operator::stiffness) body->element_matrix(local_e, ke);
+      if (op_ == AssembledOperator::stiffness) body->element_matrix(local_e, ke);
       else body->preconditioner_element_matrix(local_e, ke);
       const std::size_t* nodes = elem_nodes_.data() + elem_ptr_[e];
       const std::size_t nn = elem_ptr_[e + 1] - elem_ptr_[e];

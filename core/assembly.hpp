@@ -8,15 +8,16 @@
 namespace peribeam {
 
 /// Which element-wise operator a SystemAssembler assembles.
-enum class Operator {
+enum class AssembledOperator {
   stiffness,       ///< K: Body::element_matrix
   preconditioner,  ///< P ≈ K: Body::preconditioner_element_matrix (see Body)
 };
 
-/// Assembles K (upper triangle, free equations only) and the lifting of prescribed values.
+/// Assembles K — or the preconditioner operator P (AssembledOperator) — as an upper triangle over the
+/// free equations, and the lifting of prescribed values.
 class SystemAssembler {
  public:
-  explicit SystemAssembler(const DofMap& dofs, Operator op = Operator::stiffness);
+  explicit SystemAssembler(const DofMap& dofs, AssembledOperator op = AssembledOperator::stiffness);
   /// Builds the sparsity pattern from every body's element connectivity (values zero).
   void build_pattern(bool show_progress = false);
   /// Fills K from the element matrices; adds −K_fc·u_c (prescribed values) to `rhs` (free size).
@@ -30,7 +31,7 @@ class SystemAssembler {
 
  private:
   const DofMap& dofs_;
-  Operator op_;
+  AssembledOperator op_;
   // Element connectivity in global node numbers (CSR), cached from the bodies.
   std::vector<std::size_t> elem_ptr_, elem_nodes_;
   std::vector<std::pair<const Body*, std::size_t>> elem_body_;

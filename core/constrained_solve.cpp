@@ -63,7 +63,7 @@ SparseMatrix parallel_product(const SparseMatrix& a, const SparseMatrix& b) {
 
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
                                       const std::vector<MultiPointConstraint>& mpcs, LinearSolver& solver,
-                                      ConstraintMethod method, const SparseMatrix* p) {
+                                      ConstraintMethod method, SparseMatrix p) {
   const std::size_t n = dofs.free_count();
   ConstrainedSolution out;
   out.method = method;
@@ -105,7 +105,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   if (rows.empty()) {
     std::vector<std::size_t> map(n);
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
-    if (p) solver.set_auxiliary(*p);
+    if (p.rows()) solver.set_auxiliary(std::move(p));
     try {
       out.stats = solver.solve(k, Storage::upper, f, u_free);
     } catch (const SingularMatrixError& e) {
@@ -154,7 +154,11 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
       return out_m;
     };
     SparseMatrix kr = reduce(k, true);
-    if (p) solver.set_auxiliary(reduce(*p, false));
+    if (p.rows()) {
+      SparseMatrix pr = reduce(p, false);
+      p = SparseMatrix();
+      solver.set_auxiliary(std::move(pr));
+    }
     Eigen::VectorXd fs(ns), fr(nr);
     for (std::size_t i = 0; i < ns; ++i) fs[i] = f[rows[i].slave];
     for (std::size_t e = 0; e < n; ++e)

@@ -27,10 +27,11 @@ struct ConstrainedSolution {
 
 /// Solves K u = f (K: upper triangle over free equations, f: free size, already lifted) subject to
 /// the multi-point constraints. Throws InputError for inconsistent constraints (a slave that is fixed,
-/// a master that is a slave) and NumericalError when the solver fails. `p` (same layout as K) is the
-/// auxiliary operator for solvers that want one (LinearSolver::wants_auxiliary); it is reduced with K.
+/// a master that is a slave) and NumericalError when the solver fails. `p` (same layout as K; empty =
+/// none) is the auxiliary operator for solvers that want one (LinearSolver::wants_auxiliary); it is
+/// reduced with K and handed to the solver (moved in, so that only one copy lives at a time).
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
                                       const std::vector<MultiPointConstraint>& mpcs, LinearSolver& solver,
-                                      ConstraintMethod method, const SparseMatrix* p = nullptr);
+                                      ConstraintMethod method, SparseMatrix p = SparseMatrix());
 
 }  // namespace peribeam

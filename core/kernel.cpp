@@ -250,10 +250,11 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   // The auxiliary operator of a preconditioner that asks for one (cg with bond_factor).
   SparseMatrix aux;
   double aux_seconds = 0;
-  if (solver->wants_auxiliary()) {
+  // (Not for a saddle-point system, which CG cannot solve: solve_constrained says so.)
+  if (solver->wants_auxiliary() && !(method == ConstraintMethod::saddle_point && !mpcs.empty())) {
     say(2, "assembling the preconditioner operator");
     const double t_aux = now_seconds();
-    SystemAssembler pa(dofs, Operator::preconditioner);
+    SystemAssembler pa(dofs, AssembledOperator::preconditioner);
     pa.build_pattern(progress);
     Eigen::VectorXd unused = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.free_count()));
     pa.fill(unused, progress);
@@ -265,8 +266,7 @@ RunResult Kernel::run(std::shared_ptr<const Scene> scene_ptr, const RunOptions& 
   say(2, "stage solve");
   if (dofs.free_count() == 0) throw InputError("every dof is fixed: nothing to solve");
   const std::size_t aux_nnz = aux.nonZeros();
-  run.solution = solve_constrained(dofs, assembler.matrix(), f, mpcs, *solver, method, aux.rows() ? &aux : nullptr);
-  aux = SparseMatrix();
+  run.solution = solve_constrained(dofs, assembler.matrix(), f, mpcs, *solver, method, std::move(aux));
 
   clock.start("post");
   say(2, "stage post");

@@ -47,7 +47,7 @@ class LinearSolver : public SceneObject {
   virtual const char* tolerance_kind() const { return "backward_error"; }
   void set_tolerance(double t) { tolerance_ = t; }
   /// True when solve() preconditions with an auxiliary matrix P ≈ A that the caller assembles
-  /// (Operator::preconditioner) and hands over with set_auxiliary before each solve.
+  /// (AssembledOperator::preconditioner) and hands over with set_auxiliary before each solve.
   virtual bool wants_auxiliary() const { return false; }
   /// P for the next solve: upper triangle, the same unknowns as A. Consumed by that solve.
   virtual void set_auxiliary(SparseMatrix p) {}

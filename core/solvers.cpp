@@ -106,6 +106,7 @@ class CholmodFactor {
   /// analysis time, flops, factor time, size, memory and rcond in st. Throws SingularMatrixError
   /// (with the failing equation) for indefinite or numerically singular matrices.
   void factor(const SparseMatrix& upper, const std::string& ordering, double singular_rcond, SolveStats& st) {
+    if (l_) cholmod_l_free_factor(&l_, &c_);
     if (ordering != "auto") {
       // One ordering only; nested dissection pays on 3D particle grids (less fill than AMD).
       c_.nmethods = 1;
@@ -305,7 +306,8 @@ class CgSolver : public LinearSolver {
   template <class Cg>
   void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {
     cg.setTolerance(rel_tol_);
-    cg.setMaxIterations(max_iter_ > 0 ? max_iter_ : 10 * a.rows());
+    const long max_iterations = max_iter_ > 0 ? max_iter_ : 10 * static_cast<long>(a.rows());
+    cg.setMaxIterations(max_iterations);
     auto t0 = Clock::now();
     cg.compute(a);
     st.factor_seconds = seconds_since(t0);
@@ -314,15 +316,18 @@ class CgSolver : public LinearSolver {
     auto t1 = Clock::now();
     x = cg.solve(b);
     st.iterations = cg.iterations();
-    const bool converged = cg.info() == Eigen::Success;
+    // A residual stalled on its round-off floor is no failure (see check_accuracy).
+    const bool converged = cg.info() == Eigen::Success ||
+                           (x.allFinite() && backward_error(a, Storage::upper, x, b) <= kRoundoffBackwardError);
     const double estimated_error = cg.error();
     // CG updates its residual recursively; on ill-conditioned systems (slender beams, coupled
-    // models) that drifts from b − A x. Restart from the true residual while it is above the
-    // tolerance and the restart still gains (a strong preconditioner needs few iterations for it).
+    // models) that drifts from b − A x. Restart from the true residual while it is above what
+    // check_accuracy accepts and the restart still gains, within the one iteration budget.
     double res = relative_residual(a, Storage::upper, x, b);
-    for (int restart = 0;
-         restart < 3 && converged && res > rel_tol_ && backward_error(a, Storage::upper, x, b) > kRoundoffBackwardError;
+    for (int restart = 0; restart < 3 && converged && res > tolerance() && st.iterations < max_iterations &&
+                          backward_error(a, Storage::upper, x, b) > kRoundoffBackwardError;
          ++restart) {
+      cg.setMaxIterations(max_iterations - st.iterations);
       Eigen::VectorXd x2 = cg.solveWithGuess(b, x);
       st.iterations += cg.iterations();
       const double res2 = relative_residual(a, Storage::upper, x2, b);
@@ -359,15 +364,23 @@ class CgSolver : public LinearSolver {
     if (preconditioner_ == "bond_factor") {
       if (auxiliary_.rows() != a->rows())
         throw std::logic_error("cg/bond_factor: no preconditioner matrix of the system's size was set");
+      CholmodFactor factor;  // before cg, which points at it
       Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, FactorPreconditioner> cg;
-      CholmodFactor factor;
       SolveStats pst;
       auto t0 = Clock::now();
       auxiliary_.makeCompressed();
+      // CHOLMOD's messages say "cholmod: the matrix ..."; here the matrix is P, not the system.
+      auto about_p = [](const std::string& m) {
+        const std::string from = "cholmod: the matrix";
+        return "cg/bond_factor: the preconditioner operator P" +
+               (m.rfind(from, 0) == 0 ? m.substr(from.size()) : ": " + m);
+      };
       try {
         factor.factor(auxiliary_, "auto", 1e-15, pst);
       } catch (const SingularMatrixError& e) {
-        throw SingularMatrixError(std::string("cg/bond_factor: the preconditioner ") + e.what(), e.column());
+        throw SingularMatrixError(about_p(e.what()), e.column());
+      } catch (const NumericalError& e) {
+        throw NumericalError(about_p(e.what()));
       }
       auxiliary_ = SparseMatrix();  // CHOLMOD holds what it needs; free the memory for the iteration
       const double setup = seconds_since(t0);

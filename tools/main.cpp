@@ -141,6 +141,7 @@ int list_plugins(const peribeam::Registry& reg) {
 /// empty '' or a stray second path is otherwise easy to miss) and the usage line.
 const std::string& single_argument(const Args& a, const std::string& usage) {
   if (a.positional.size() == 1 && !a.positional[0].empty()) return a.positional[0];
+  if (a.positional.size() == 1) throw peribeam::InputError("empty argument ''\nusage: " + usage);
   std::string given;
   for (const auto& p : a.positional) given += (given.empty() ? "" : ", ") + ("'" + p + "'");
   throw peribeam::InputError((a.positional.empty() ? std::string("missing argument")

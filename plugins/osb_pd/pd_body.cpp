@@ -102,7 +102,8 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
   if (opt_.surface_correction) correction_ = surface_correction(model_);
   if (opt_.affine_correction && !opt_.bond_based) affine_particles_ = affine_correction(model_);
   component_ = bond_components(families_, components_);
-  // Bond pairs: the elements of bond-based bodies and of every body's preconditioner operator.
+  // Bond pairs: the elements of bond-based bodies, and of the preconditioner operator P that only
+  // cg/bond_factor assembles (16 bytes per pair: 15 MB on the seed's block).
   for (std::size_t i = 0; i < grid_.size(); ++i)
     for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
       if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);

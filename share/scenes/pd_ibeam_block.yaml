@@ -3,8 +3,9 @@
 # 222507 DOFs, as in ibeam_l9_pd.yaml. Clamped over the first two layers (one horizon), 30 N in −z
 # spread over the last layer. A scaling benchmark (share/bench/pd_block.yaml) varies the length.
 # CG preconditioned by the CHOLMOD factor of the bond part (range δ instead of 2δ; eigenvalues of
-# P⁻¹K in [0.8, 1] at ν = 0.2) converges in ≈ 9 iterations: ≈ 15 s and 2.4 GB, where CHOLMOD on K
-# needs ≈ 50 s and 6.3 GB (docs/pd.md, "Solvers").
+# P⁻¹K in [0.8, 1] at ν = 0.2) converges in 9 iterations: the solve takes ≈ 17 s and 2.4 GB (the
+# whole scene to results ≈ 22 s, 2.6 GB), where CHOLMOD on K needs ≈ 49 s and 6.3 GB (docs/pd.md,
+# "Solvers").
 title: I-beam PD block (201 layers)
 materials:
   al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}

@@ -203,23 +203,26 @@ TEST(PdStiffness, BondPreconditionerBoundsTheStiffness) {
         o.partial_volumes = partial;
         if (partial) o.cracks.push_back(polygon_crack({Vec3(2.5, -1, -1), Vec3(2.5, 1.5, -1), Vec3(2.5, 1.5, 5), Vec3(2.5, -1, 5)}, "c"));
         std::unique_ptr<PdBody> bp;
-        while (!bp) {
+        for (int attempt = 0; !bp && attempt < 50; ++attempt) {
           try {
             bp = std::make_unique<PdBody>("pc", random_grid(seed++), o);
           } catch (const PdInputError&) {
           }
         }
+        ASSERT_TRUE(bp) << "no valid random grid in 50 draws";
         const PdBody& b = *bp;
         const Eigen::MatrixXd k = dense_stiffness(b), p = dense_stiffness(b, true);
-        // Clamp the particles at x = 0 (a full lattice plane through the core is not guaranteed, so
-        // take every particle with x = 0 and check that it holds the rigid modes).
+        // Clamp the particles at x = 0 (a random grid need not fill that plane; the Cholesky test
+        // below checks that what is there holds the rigid modes).
         std::vector<Eigen::Index> free;
         for (std::size_t q = 0; q < b.node_count(); ++q)
           if (b.particle_positions()[q][0] > 0.5)
             for (int c = 0; c < 3; ++c) free.push_back(Eigen::Index(3 * q + c));
         const Eigen::MatrixXd kf = k(free, free), pf = p(free, free);
+        // (GeneralizedSelfAdjointEigenSolver does not report a failed Cholesky factor of pf.)
+        ASSERT_EQ(Eigen::LLT<Eigen::MatrixXd>(pf).info(), Eigen::Success) << "P is not positive definite on the clamped grid";
         Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(kf, pf, Eigen::EigenvaluesOnly);
-        ASSERT_EQ(ges.info(), Eigen::Success) << "P is not positive definite on the clamped grid";
+        ASSERT_EQ(ges.info(), Eigen::Success);
         const double rho = 2 * (1 + nu) / (5 * (1 - 2 * nu));
         const double lo = std::min(1.0, rho), hi = std::max(1.0, rho);
         const Eigen::VectorXd ev = ges.eigenvalues();

@@ -132,6 +132,7 @@ TEST(CouplingPatch, BondFactorCgUnderEliminationAgreesWithCholmod) {
   std::printf("[ bond_factor CG, coupled bar ] tolerance 1e-12: residual %.2e, backward error %.2e\n",
               f.results["solver"]["residual"].get<double>(), f.results["solver"]["backward_error"].get<double>());
   EXPECT_LE(f.results["solver"]["backward_error"].get<double>(), 1e-14);
+  EXPECT_GT(f.results["solver"]["residual"].get<double>(), 1e-11);  // the floor: the acceptance path was taken
   EXPECT_LT((f.solution.u - d.solution.u).norm() / d.solution.u.norm(), 1e-9);
 }
 
