@@ -171,7 +171,7 @@ void register_plugin(Registry& reg) {
                "round-off backward error of 1e-14 when an ill-conditioned system's residual cannot go lower)")
         .in_range(0.0, 1.0, true, true);
     s.optional("max_iterations", ParamType::integer, 0L, "iteration limit (0 = 10 × unknowns)").in_range(0.0, std::nullopt);
-    reg.add_type<LinearSolver>(Kind::solver, "cg", "preconditioned conjugate gradients (SPD, memory-lean)", s,
+    reg.add_type<LinearSolver>(Kind::solver, "cg", "preconditioned conjugate gradients (SPD; jacobi is memory-lean, bond_factor fast on PD bodies)", s,
                                [](const ParamSet& p, BuildContext&) {
                                  return std::shared_ptr<LinearSolver>(make_cg_solver(
                                      p.string("preconditioner"), p.real("tolerance"), p.integer("max_iterations")));
