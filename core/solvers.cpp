@@ -47,6 +47,15 @@ void check_accuracy(const LinearSolver& s, const SparseMatrix& a, Storage storag
                          "; singular or extremely ill-conditioned system)");
 }
 
+/// The statistics every solve starts from: solver name, size and stored nonzeros of A.
+SolveStats start_stats(const LinearSolver& s, const SparseMatrix& a) {
+  SolveStats st;
+  st.solver = s.kind();
+  st.unknowns = a.rows();
+  st.matrix_nnz = a.nonZeros();
+  return st;
+}
+
 /// Iterative refinement x += A⁻¹(b − A x) with the existing factor, while the residual is above the
 /// tolerance (at most 3 steps). Slender beams are ill-conditioned (cond ~ (L/h)⁴): one step
 /// recovers a backward-stable residual at the cost of a triangular solve. Returns the residual.
@@ -185,16 +194,18 @@ class CholmodSolver : public LinearSolver {
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
                    Eigen::VectorXd& x) override {
-    SolveStats st;
-    st.solver = kind();
-    st.unknowns = a_in.rows();
-    st.matrix_nnz = a_in.nonZeros();
+    SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);
       return st;
     }
-    SparseMatrix a = a_in;
-    a.makeCompressed();
+    // CHOLMOD needs compressed storage; the assembled K already is (copy only otherwise: K can be GBs).
+    SparseMatrix compressed;
+    if (!a_in.isCompressed()) {
+      compressed = a_in;
+      compressed.makeCompressed();
+    }
+    const SparseMatrix& a = a_in.isCompressed() ? a_in : compressed;
     // Upper storage: stype = 1; full symmetric: stype = 1 reads its upper part only.
     (void)storage;
     CholmodFactor factor;
@@ -219,10 +230,7 @@ class UmfpackSolver : public LinearSolver {
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
                    Eigen::VectorXd& x) override {
-    SolveStats st;
-    st.solver = kind();
-    st.unknowns = a_in.rows();
-    st.matrix_nnz = a_in.nonZeros();
+    SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);
       return st;
@@ -344,10 +352,7 @@ class CgSolver : public LinearSolver {
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
                    Eigen::VectorXd& x) override {
-    SolveStats st;
-    st.solver = kind();
-    st.unknowns = a_in.rows();
-    st.matrix_nnz = a_in.nonZeros();
+    SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);
       return st;

@@ -466,16 +466,20 @@ void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke) {
     g.setZero(dim);
     h.setZero(dim);
   }
+  // The bond part V_i α s_j a_j a_jᵀ of bond j (node offset o in ke), common to every energy.
+  auto add_bond_part = [&](Eigen::Index o, const BondTerms& b) {
+    const Eigen::Matrix3d nn = (vi * alpha * b.s) * (b.n * b.n.transpose());
+    ke.block<3, 3>(0, 0) += nn;
+    ke.block<3, 3>(o, o) += nn;
+    ke.block<3, 3>(0, o) -= nn;
+    ke.block<3, 3>(o, 0) -= nn;
+  };
   if (is_affine(model, i)) {
     // K_i = V_i [α Σ s_j a_j a_jᵀ + G H Gᵀ], column k of G = Σ_j s_j B_jk a_j.
     Eigen::Matrix<double, Eigen::Dynamic, 6> gm = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(dim, 6);
     for_bonds(model, i, [&](std::size_t k, std::size_t, const BondTerms& b) {
       const Eigen::Index o = static_cast<Eigen::Index>(3 * (k + 1));
-      const Eigen::Matrix3d nn = (vi * alpha * b.s) * (b.n * b.n.transpose());
-      ke.block<3, 3>(0, 0) += nn;
-      ke.block<3, 3>(o, o) += nn;
-      ke.block<3, 3>(0, o) -= nn;
-      ke.block<3, 3>(o, 0) -= nn;
+      add_bond_part(o, b);
       const Vec6d bj = (b.s * b.r) * strain_row(b.n);
       gm.block<3, 6>(o, 0) += b.n * bj.transpose();
       gm.block<3, 6>(0, 0) -= b.n * bj.transpose();
@@ -486,11 +490,7 @@ void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke) {
   double q = 0;
   for_bonds(model, i, [&](std::size_t k, std::size_t, const BondTerms& b) {
     const Eigen::Index o = static_cast<Eigen::Index>(3 * (k + 1));
-    const Eigen::Matrix3d nn = (vi * alpha * b.s) * (b.n * b.n.transpose());
-    ke.block<3, 3>(0, 0) += nn;
-    ke.block<3, 3>(o, o) += nn;
-    ke.block<3, 3>(0, o) -= nn;
-    ke.block<3, 3>(o, 0) -= nn;
+    add_bond_part(o, b);
     if (!model.bond_based) {
       g.segment<3>(o) += b.c * b.n;
       g.segment<3>(0) -= b.c * b.n;
