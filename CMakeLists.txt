@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(geometry)
+add_subdirectory(render)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 

@@ -1,6 +1,16 @@
+# The git commit of the build, rewritten only when it changes (cmake/git_commit.cmake).
+set(PERIBEAM_GIT_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(peribeam_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PERIBEAM_GIT_COMMIT_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${PERIBEAM_GIT_COMMIT_CPP}
+  COMMENT "" VERBATIM)
+
 add_library(peribeam_core STATIC
-  error.cpp params.cpp registry.cpp scene.cpp material.cpp dof_map.cpp progress.cpp
-  assembly.cpp solvers.cpp constrained_solve.cpp build_context.cpp files.cpp kernel.cpp region_params.cpp)
+  error.cpp params.cpp registry.cpp scene.cpp material.cpp dof_map.cpp progress.cpp body.cpp model.cpp
+  assembly.cpp solvers.cpp elimination.cpp constrained_solve.cpp build_context.cpp files.cpp region_params.cpp
+  object_factory.cpp stage_timer.cpp results.cpp run_result.cpp run.cpp kernel.cpp version.cpp
+  ${PERIBEAM_GIT_COMMIT_CPP})
+add_dependencies(peribeam_core peribeam_git_commit)
 target_include_directories(peribeam_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(peribeam_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX

@@ -15,11 +15,13 @@ void SystemAssembler::build_pattern(bool show_progress) {
   std::vector<std::size_t> local;
   for (const Body* b : dofs_.bodies()) {
     const std::size_t off = dofs_.node_offset(*b);
-    const bool k = op_ == AssembledOperator::stiffness;
-    const std::size_t count = k ? b->element_count() : b->preconditioner_element_count();
+    const std::size_t count = op_ == AssembledOperator::stiffness        ? b->element_count()
+                              : op_ == AssembledOperator::preconditioner ? b->preconditioner_element_count()
+                                                                         : b->mass_element_count();
     for (std::size_t e = 0; e < count; ++e) {
-      if (k) b->element_nodes(e, local);
-      else b->preconditioner_element_nodes(e, local);
+      if (op_ == AssembledOperator::stiffness) b->element_nodes(e, local);
+      else if (op_ == AssembledOperator::preconditioner) b->preconditioner_element_nodes(e, local);
+      else b->mass_element_nodes(e, local);
       for (std::size_t n : local) {
         if (n >= b->node_count()) throw std::logic_error("body '" + b->name() + "': element node out of range");
         elem_nodes_.push_back(off + n);
@@ -104,6 +106,11 @@ void SystemAssembler::build_pattern(bool show_progress) {
   std::fill(k_.valuePtr(), k_.valuePtr() + k_.nonZeros(), 0.0);
 }
 
+void SystemAssembler::fill(bool show_progress) {
+  Eigen::VectorXd unused = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs_.free_count()));
+  fill(unused, show_progress);
+}
+
 void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
   if (k_.rows() != static_cast<Eigen::Index>(dofs_.free_count()))
     throw std::logic_error("SystemAssembler::fill before build_pattern");
@@ -121,7 +128,8 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
     for (std::size_t e = 0; e < n_elems; ++e) {
       const auto [body, local_e] = elem_body_[e];
       if (op_ == AssembledOperator::stiffness) body->element_matrix(local_e, ke);
-      else body->preconditioner_element_matrix(local_e, ke);
+      else if (op_ == AssembledOperator::preconditioner) body->preconditioner_element_matrix(local_e, ke);
+      else body->mass_element_matrix(local_e, ke);
       const std::size_t* nodes = elem_nodes_.data() + elem_ptr_[e];
       const std::size_t nn = elem_ptr_[e + 1] - elem_ptr_[e];
       for (std::size_t b = 0; b < nn; ++b) {

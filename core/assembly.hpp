@@ -11,6 +11,7 @@ namespace peribeam {
 enum class AssembledOperator {
   stiffness,       ///< K: Body::element_matrix
   preconditioner,  ///< P ≈ K: Body::preconditioner_element_matrix (see Body)
+  mass,            ///< M: Body::mass_element_matrix
 };
 
 /// Assembles K — or the preconditioner operator P (AssembledOperator) — as an upper triangle over the
@@ -22,6 +23,8 @@ class SystemAssembler {
   void build_pattern(bool show_progress = false);
   /// Fills K from the element matrices; adds −K_fc·u_c (prescribed values) to `rhs` (free size).
   void fill(Eigen::VectorXd& rhs, bool show_progress = false);
+  /// Fills the matrix without a right-hand side (operators other than the stiffness).
+  void fill(bool show_progress = false);
   /// The assembled matrix: upper triangle, free_count() × free_count().
   const SparseMatrix& matrix() const { return k_; }
   /// Moves the matrix out.

@@ -65,6 +65,20 @@ class Body : public SceneObject {
   }
   /// Matrix of preconditioner element e, 3n × 3n, symmetric. Called concurrently.
   virtual void preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const { element_matrix(e, ke); }
+  /// Throws InputError naming what the body lacks for a mass matrix (a material without density,
+  /// a type that has none); bodies with a mass matrix override it. Default: the type has none.
+  virtual void check_mass() const;
+  /// Mass matrix M (ρ ∫ Nᵀ N dV, symmetric positive semi-definite, mass units) given element by
+  /// element like the stiffness; asked for only after check_mass() passed. Default: the stiffness's
+  /// elements.
+  virtual std::size_t mass_element_count() const { return element_count(); }
+  /// Nodes of mass element e (body-local).
+  virtual void mass_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const { element_nodes(e, nodes); }
+  /// Matrix of mass element e, 3n × 3n, symmetric. Called concurrently.
+  virtual void mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const;
+  /// Body-local dofs of a unit rigid translation along axis a (0 x, 1 y, 2 z): u(x) = e_a everywhere.
+  /// Default: 1 on every dof of component a (nodal bodies: particles, Lagrange expansions).
+  virtual Eigen::VectorXd rigid_translation(int axis) const;
   /// True when x lies in the body's material (within tol).
   virtual bool contains(const Vec3& x, double tol) const = 0;
   /// Interpolation weights at x; throws InputError when x is outside the body.

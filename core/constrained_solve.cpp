@@ -2,52 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
+
+#include "core/elimination.hpp"
 
 namespace peribeam {
-
-const char* to_string(ConstraintMethod m) {
-  return m == ConstraintMethod::eliminate ? "eliminate" : "saddle_point";
-}
 
 namespace {
 
 using Triplet = Eigen::Triplet<double, SparseIndex>;
-
-/// a·b with the columns of b split among the OpenMP threads (Eigen's sparse product is serial; the
-/// elimination products W^T K_SS W dominate a coupled solve with many tied particles).
-SparseMatrix parallel_product(const SparseMatrix& a, const SparseMatrix& b) {
-  const int threads = omp_get_max_threads();
-  const Eigen::Index n = b.cols();
-  if (threads < 2 || n < 2 * threads || b.nonZeros() < 100000) return SparseMatrix(a * b);
-  // Chunks of about equal nonzeros of b.
-  std::vector<Eigen::Index> cut{0};
-  const auto* outer = b.outerIndexPtr();
-  for (int t = 1; t < threads; ++t) {
-    const SparseIndex target = b.nonZeros() * t / threads;
-    cut.push_back(std::lower_bound(outer, outer + n, target) - outer);
-  }
-  cut.push_back(n);
-  std::vector<SparseMatrix> part(threads);
-#pragma omp parallel for schedule(static, 1)
-  for (int t = 0; t < threads; ++t) part[t] = SparseMatrix(a * b.middleCols(cut[t], cut[t + 1] - cut[t]));
-  SparseIndex nnz = 0;
-  for (const auto& p : part) nnz += p.nonZeros();
-  SparseMatrix out(a.rows(), n);
-  out.resizeNonZeros(nnz);
-  SparseIndex at = 0;
-  for (int t = 0; t < threads; ++t) {
-    SparseMatrix& p = part[t];
-    p.makeCompressed();
-    for (Eigen::Index c = 0; c < p.cols(); ++c) out.outerIndexPtr()[cut[t] + c] = at + p.outerIndexPtr()[c];
-    std::copy(p.innerIndexPtr(), p.innerIndexPtr() + p.nonZeros(), out.innerIndexPtr() + at);
-    std::copy(p.valuePtr(), p.valuePtr() + p.nonZeros(), out.valuePtr() + at);
-    at += p.nonZeros();
-    p = SparseMatrix();
-  }
-  out.outerIndexPtr()[n] = at;
-  return out;
-}
 
 /// Rewrites a solver failure in terms of the body / node / component it happened at.
 [[noreturn]] void rethrow_located(const SingularMatrixError& e, const DofMap& dofs,
@@ -71,37 +33,9 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   for (std::size_t g = 0; g < dofs.total_dofs(); ++g)
     if (dofs.equation(g) < 0) out.u[g] = dofs.fixed_value(g);
 
-  // Constraint rows in equation numbers: slave eq, (master eq, w) for free masters, constant g.
-  struct Row {
-    long slave;
-    std::vector<std::pair<long, double>> masters;
-    double g = 0;
-  };
-  std::vector<Row> rows;
-  std::vector<long> slave_row(n, -1);
-  for (const auto& c : mpcs) {
-    const std::size_t gs = dofs.offset(*c.slave.body) + c.slave.dof;
-    const long s = dofs.equation(gs);
-    if (s < 0) throw InputError("a coupling constrains " + dofs.describe(gs) + ", which a constraint already fixes");
-    if (slave_row[s] >= 0) throw InputError("two couplings constrain " + dofs.describe(gs));
-    Row r{s, {}, 0.0};
-    for (const auto& [m, w] : c.masters) {
-      const std::size_t gm = dofs.offset(*m.body) + m.dof;
-      const long em = dofs.equation(gm);
-      if (em < 0) r.g += w * dofs.fixed_value(gm);
-      else r.masters.emplace_back(em, w);
-    }
-    slave_row[s] = static_cast<long>(rows.size());
-    rows.push_back(std::move(r));
-  }
-  for (const auto& r : rows)
-    for (const auto& [m, w] : r.masters)
-      if (slave_row[m] >= 0)
-        throw InputError("coupling constraints chain: " + dofs.describe(dofs.global_of_equation(m)) +
-                         " is both constrained and used as a master");
+  const std::vector<ConstraintRow> rows = constraint_rows(dofs, mpcs);
 
   Eigen::VectorXd u_free(n);
-  const std::size_t ns = rows.size();
   if (rows.empty()) {
     std::vector<std::size_t> map(n);
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
@@ -112,69 +46,23 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
       rethrow_located(e, dofs, map);
     }
   } else if (method == ConstraintMethod::eliminate) {
-    // Unknowns split into slaves S and the rest R; u_S = W u_R + c. Then
-    //   K_red = K_RR + Wᵀ K_SR + K_RS W + Wᵀ K_SS W,  f_red = f_R − K_RS c + Wᵀ (f_S − K_SS c).
-    std::vector<long> red(n, -1);
+    const Elimination elim(n, rows);
     std::vector<std::size_t> red_to_global;
-    long nr = 0;
-    for (std::size_t e = 0; e < n; ++e)
-      if (slave_row[e] < 0) {
-        red[e] = nr++;
-        red_to_global.push_back(dofs.global_of_equation(static_cast<long>(e)));
-      }
-    // One symmetric permutation to [R; S] (R keeps its order) gives every block in a single pass.
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, SparseIndex> perm(static_cast<Eigen::Index>(n));
-    for (std::size_t e = 0; e < n; ++e) perm.indices()[e] = red[e] >= 0 ? red[e] : nr + slave_row[e];
-    std::vector<Triplet> tw;
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ns));
-    for (std::size_t i = 0; i < ns; ++i) {
-      for (const auto& [m, w] : rows[i].masters) tw.emplace_back(i, red[m], w);
-      c[static_cast<Eigen::Index>(i)] = rows[i].g;
-    }
-    SparseMatrix w(static_cast<Eigen::Index>(ns), nr);
-    w.setFromTriplets(tw.begin(), tw.end());
-    const SparseMatrix wt = w.transpose();
-    // K_red (upper) of a matrix in K's layout; K_SR and K_SS are kept for the right-hand side.
-    SparseMatrix ksr, kss;
-    auto reduce = [&](const SparseMatrix& m, bool keep_blocks) {
-      SparseMatrix mp(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-      mp = m.selfadjointView<Eigen::Upper>().twistedBy(perm);
-      SparseMatrix mrr = SparseMatrix(mp.topLeftCorner(nr, nr)).triangularView<Eigen::Upper>();
-      SparseMatrix msr = mp.bottomLeftCorner(static_cast<Eigen::Index>(ns), nr);
-      SparseMatrix mss = mp.bottomRightCorner(static_cast<Eigen::Index>(ns), static_cast<Eigen::Index>(ns));
-      mp = SparseMatrix();
-      const SparseMatrix wk = parallel_product(wt, msr);
-      const SparseMatrix corr =
-          SparseMatrix(wk + SparseMatrix(wk.transpose())) + parallel_product(wt, parallel_product(mss, w));
-      SparseMatrix out_m = mrr + SparseMatrix(corr.triangularView<Eigen::Upper>());
-      if (keep_blocks) {
-        ksr = std::move(msr);
-        kss = std::move(mss);
-      }
-      return out_m;
-    };
-    SparseMatrix kr = reduce(k, true);
+    for (long e : elim.retained_equations()) red_to_global.push_back(dofs.global_of_equation(e));
+    const Elimination::Reduced kr = elim.reduce(k, true);
     if (p.rows()) {
-      SparseMatrix pr = reduce(p, false);
+      SparseMatrix pr = elim.reduce(p, false).upper;
       p = SparseMatrix();
       solver.set_auxiliary(std::move(pr));
     }
-    Eigen::VectorXd fs(ns), fr(nr);
-    for (std::size_t i = 0; i < ns; ++i) fs[i] = f[rows[i].slave];
-    for (std::size_t e = 0; e < n; ++e)
-      if (red[e] >= 0) fr[red[e]] = f[e];
-    fr -= SparseMatrix(ksr.transpose()) * c;
-    fr += wt * (fs - kss * c);
+    const Eigen::VectorXd fr = elim.reduce_rhs(f, kr);
     Eigen::VectorXd ur;
     try {
-      out.stats = solver.solve(kr, Storage::upper, fr, ur);
+      out.stats = solver.solve(kr.upper, Storage::upper, fr, ur);
     } catch (const SingularMatrixError& e) {
       rethrow_located(e, dofs, red_to_global);
     }
-    const Eigen::VectorXd us = w * ur + c;
-    for (std::size_t e = 0; e < n; ++e)
-      if (red[e] >= 0) u_free[e] = ur[red[e]];
-    for (std::size_t i = 0; i < ns; ++i) u_free[rows[i].slave] = us[i];
+    u_free = elim.expand(ur);
   } else {
     if (!solver.handles_indefinite())
       throw InputError("solver '" + solver.kind() +

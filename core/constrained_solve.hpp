@@ -9,12 +9,6 @@
 
 namespace peribeam {
 
-/// How multi-point constraints are enforced.
-enum class ConstraintMethod {
-  eliminate,    ///< u_slave = Σ w u_master substituted: K_red = Tᵀ K T stays SPD (fast default)
-  saddle_point  ///< [K Bᵀ; B 0] [u; λ] = [f; g], needs an indefinite-capable solver (UMFPACK)
-};
-const char* to_string(ConstraintMethod m);
 
 /// The solution of a constrained system.
 struct ConstrainedSolution {

@@ -29,6 +29,14 @@ struct SolveStats {
 /// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.
 enum class Storage { upper, full };
 
+/// How multi-point constraints (couplings) are enforced.
+enum class ConstraintMethod {
+  eliminate,    ///< u_slave = Σ w u_master substituted: K_red = Tᵀ K T stays SPD (fast default)
+  saddle_point  ///< [K Bᵀ; B 0] [u; λ] = [f; g], needs an indefinite-capable solver (UMFPACK)
+};
+/// "eliminate" or "saddle_point".
+const char* to_string(ConstraintMethod m);
+
 /// A sparse linear solver. Fails with NumericalError on singular / indefinite matrices and when the
 /// accuracy check fails: direct solvers check the normwise backward error (the relative residual
 /// ‖Ax−b‖/‖b‖ of an ill-conditioned but sound system is ≈ ε·cond and says little), CG checks the
@@ -41,6 +49,8 @@ class LinearSolver : public SceneObject {
                            Eigen::VectorXd& x) = 0;
   /// True when the method handles symmetric indefinite (saddle-point) systems.
   virtual bool handles_indefinite() const = 0;
+  /// How this solver wants couplings enforced (a solver's scene parameters may choose).
+  virtual ConstraintMethod constraint_method() const { return ConstraintMethod::eliminate; }
   /// Largest accepted backward error (direct solvers) or relative residual (CG).
   double tolerance() const { return tolerance_; }
   /// "backward_error" or "relative_residual": what tolerance() bounds.
@@ -61,8 +71,8 @@ class LinearSolver : public SceneObject {
 /// CHOLMOD supernodal Cholesky (symmetric positive definite). ordering: "auto" (CHOLMOD's choice:
 /// AMD, METIS when AMD fills in badly), "amd", "metis" or "nesdis" (CHOLMOD's nested dissection).
 std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering = "auto");
-/// UMFPACK LU (any nonsingular matrix).
-std::unique_ptr<LinearSolver> make_umfpack_solver();
+/// UMFPACK LU (any nonsingular matrix); couplings enforced by `method`.
+std::unique_ptr<LinearSolver> make_umfpack_solver(ConstraintMethod method = ConstraintMethod::saddle_point);
 /// Conjugate gradients preconditioned by Jacobi ("jacobi"), incomplete Cholesky ("ichol") or the
 /// CHOLMOD factor of the auxiliary operator ("bond_factor": Body::preconditioner_element_matrix —
 /// PD bodies' bond part, every other body's own stiffness).

@@ -15,6 +15,7 @@ const char* to_string(Kind k) {
     case Kind::constraint: return "constraint";
     case Kind::solver: return "solver";
     case Kind::output: return "output";
+    case Kind::analysis: return "analysis";
   }
   return "?";
 }
@@ -30,6 +31,19 @@ void Registry::add(Kind kind, std::string name, std::string summary, Schema sche
 const TypeInfo* Registry::find(Kind kind, const std::string& name) const {
   auto it = types_.find({kind, name});
   return it == types_.end() ? nullptr : &it->second;
+}
+
+void Registry::set_default(Kind kind, const std::string& name) {
+  if (!find(kind, name))
+    throw std::logic_error(std::string("default ") + to_string(kind) + " type '" + name + "' is not registered");
+  if (auto it = defaults_.find(kind); it != defaults_.end() && it->second != name)
+    throw std::logic_error(std::string("two default ") + to_string(kind) + " types: " + it->second + ", " + name);
+  defaults_[kind] = name;
+}
+
+const TypeInfo* Registry::default_type(Kind kind) const {
+  auto it = defaults_.find(kind);
+  return it == defaults_.end() ? nullptr : find(kind, it->second);
 }
 
 std::vector<const TypeInfo*> Registry::find_any(const std::string& name) const {

@@ -11,10 +11,10 @@
 namespace peribeam {
 
 /// What a scene entry is. The scene's top-level key of each kind is its plural (`bodies`, ...).
-enum class Kind { material, section, body, coupling, load, constraint, solver, output };
+enum class Kind { material, section, body, coupling, load, constraint, solver, output, analysis };
 /// All kinds, in the order stages build them.
-inline constexpr Kind all_kinds[] = {Kind::material, Kind::section,    Kind::body,   Kind::coupling,
-                                     Kind::load,     Kind::constraint, Kind::solver, Kind::output};
+inline constexpr Kind all_kinds[] = {Kind::material, Kind::section, Kind::body,   Kind::coupling, Kind::load,
+                                     Kind::constraint, Kind::solver, Kind::output, Kind::analysis};
 /// "material", "section", ...
 const char* to_string(Kind k);
 
@@ -69,9 +69,16 @@ class Registry {
   std::vector<const TypeInfo*> all() const;
   /// Name recorded in TypeInfo::plugin for types added from now on.
   void set_current_plugin(std::string plugin) { current_plugin_ = std::move(plugin); }
+  /// Makes a registered type the one a scene entry of its kind gets when it names no `type`
+  /// (and, for the single-entry kinds solver and analysis, when the scene omits the entry).
+  /// Throws std::logic_error for an unknown type or a second default.
+  void set_default(Kind kind, const std::string& name);
+  /// The default type of a kind, or nullptr when the kind has none.
+  const TypeInfo* default_type(Kind kind) const;
 
  private:
   std::map<std::pair<Kind, std::string>, TypeInfo> types_;
+  std::map<Kind, std::string> defaults_;
   std::string current_plugin_;
 };
 

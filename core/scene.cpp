@@ -22,6 +22,7 @@ std::vector<const ParamSet*> Scene::entries(Kind kind) const {
     case Kind::constraint: list = &constraints; break;
     case Kind::output: list = &outputs; break;
     case Kind::solver: return {&solver};
+    case Kind::analysis: return {&analysis};
   }
   std::vector<const ParamSet*> out;
   for (const auto& p : *list) out.push_back(&p);
@@ -364,10 +365,8 @@ struct Validator {
     if (t) {
       if (!t.IsScalar()) fail(t, "'type' must be a name");
       type = t.Scalar();
-    } else if (kind == Kind::material && registry.find(kind, "isotropic")) {
-      type = "isotropic";  // the only material most scenes need
-    } else if (kind == Kind::solver && registry.find(kind, "cholmod")) {
-      type = "cholmod";  // so that --set solver.ordering=metis works on a scene without solver:
+    } else if (const TypeInfo* def = registry.default_type(kind)) {
+      type = def->name;  // e.g. the one material most scenes need, or --set solver.ordering=... without solver:
     } else {
       std::string all;
       for (const auto& k : names) all += (all.empty() ? "" : ", ") + k;
@@ -498,7 +497,7 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
   scene.overrides = overrides;
   std::vector<std::string> top;
   for (const auto& s : kTopLevel) top.push_back(s.key);
-  for (const char* k : {"title", "probes", "solver"}) top.push_back(k);
+  for (const char* k : {"title", "probes", "solver", "analysis"}) top.push_back(k);
 
   for (auto& [k, value] : v.map_entries(root, "the scene")) {
     const std::string key = k.Scalar();
@@ -540,15 +539,19 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
     }
   }
 
-  // Solver: a map with a type; CHOLMOD when absent.
-  YAML::Node sn = root["solver"];
-  if (!sn || sn.IsNull()) {
-    YAML::Node def(YAML::NodeType::Map);
-    def["type"] = "cholmod";
-    if (registry.find(Kind::solver, "cholmod")) scene.solver = v.entry(def, Kind::solver, "", "solver");
-  } else {
-    scene.solver = v.entry(sn, Kind::solver, "", "solver");
-  }
+  // Solver and analysis: one map each with a type; the registry's default when absent.
+  auto single = [&](const char* key, Kind kind, ParamSet& out) {
+    YAML::Node n = root[key];
+    if (n && !n.IsNull()) {
+      out = v.entry(n, kind, "", key);
+    } else if (const TypeInfo* def = registry.default_type(kind)) {
+      YAML::Node d(YAML::NodeType::Map);
+      d["type"] = def->name;
+      out = v.entry(d, kind, "", key);
+    }
+  };
+  single("solver", Kind::solver, scene.solver);
+  single("analysis", Kind::analysis, scene.analysis);
 
   if (YAML::Node pn = root["probes"]) {
     for (auto& [k, p] : v.map_entries(pn, "'probes'")) {
@@ -701,6 +704,10 @@ std::string resolved_yaml(const Scene& scene) {
   if (!scene.solver.type.empty()) {
     e << YAML::Key << "solver" << YAML::Value;
     emit_set(e, scene.solver);
+  }
+  if (!scene.analysis.type.empty()) {
+    e << YAML::Key << "analysis" << YAML::Value;
+    emit_set(e, scene.analysis);
   }
   if (!scene.probes.empty()) {
     e << YAML::Key << "probes" << YAML::Value << YAML::BeginMap;

@@ -32,11 +32,12 @@ struct Scene {
   std::string title;
   std::vector<ParamSet> materials, sections, bodies;  ///< ParamSet::name holds the entry name
   std::vector<ParamSet> couplings, constraints, loads, outputs;
-  ParamSet solver;
+  ParamSet solver;    ///< the registry's default solver when the scene has none
+  ParamSet analysis;  ///< the registry's default analysis when the scene has none
   std::vector<Probe> probes;
   std::vector<Override> overrides;
 
-  /// Entries of a kind (solver as a one-element list).
+  /// Entries of a kind (solver and analysis as one-element lists).
   std::vector<const ParamSet*> entries(Kind kind) const;
 };
 

@@ -225,7 +225,9 @@ class CholmodSolver : public LinearSolver {
 
 class UmfpackSolver : public LinearSolver {
  public:
+  explicit UmfpackSolver(ConstraintMethod method) : method_(method) {}
   bool handles_indefinite() const override { return true; }
+  ConstraintMethod constraint_method() const override { return method_; }
   std::string kind() const override { return "umfpack"; }
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
@@ -282,6 +284,7 @@ class UmfpackSolver : public LinearSolver {
   }
 
   double singular_rcond_ = 1e-15;
+  ConstraintMethod method_;
 };
 
 /// Eigen preconditioner interface over a CHOLMOD factor of an auxiliary matrix P ≈ A (built before
@@ -420,6 +423,10 @@ class CgSolver : public LinearSolver {
 
 }  // namespace
 
+const char* to_string(ConstraintMethod m) {
+  return m == ConstraintMethod::eliminate ? "eliminate" : "saddle_point";
+}
+
 double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
   Eigen::VectorXd colsum = Eigen::VectorXd::Zero(a.cols());
   for (Eigen::Index c = 0; c < a.outerSize(); ++c)
@@ -462,7 +469,9 @@ double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::Ve
 std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering) {
   return std::make_unique<CholmodSolver>(ordering);
 }
-std::unique_ptr<LinearSolver> make_umfpack_solver() { return std::make_unique<UmfpackSolver>(); }
+std::unique_ptr<LinearSolver> make_umfpack_solver(ConstraintMethod method) {
+  return std::make_unique<UmfpackSolver>(method);
+}
 std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
                                              long max_iterations) {
   return std::make_unique<CgSolver>(preconditioner, rel_tolerance, max_iterations);

@@ -2,10 +2,12 @@
 
 #include "plugins/common/common.hpp"
 #include "plugins/cuf_beam/cuf_beam.hpp"
+#include "plugins/linear_static/linear_static.hpp"
 #include "plugins/lm_coupler/lm_coupler.hpp"
 #include "plugins/sections/sections.hpp"
 #include "plugins/spring_chain/spring_chain.hpp"
 #include "plugins/osb_pd/osb_pd.hpp"
+#include "plugins/outputs/outputs.hpp"
 
 namespace peribeam {
 
@@ -22,6 +24,8 @@ constexpr BuiltinPlugin kBuiltins[] = {
     {"cuf_beam", cuf::register_plugin},
     {"osb_pd", osb_pd::register_plugin},
     {"lm_coupler", lm_coupler::register_plugin},
+    {"linear_static", linear_static::register_plugin},
+    {"outputs", outputs::register_plugin},
 };
 }  // namespace
 

@@ -23,8 +23,9 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "core/kernel.hpp"
-#include "tools/figures.hpp"
+#include "core/results.hpp"
+#include "core/version.hpp"
+#include "render/figures.hpp"
 
 extern char** environ;
 
@@ -36,7 +37,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 /// Stages of results.json's `stages_seconds`, in pipeline order (`total` apart).
-const std::vector<std::string> kStages{"parse", "geometry", "build", "assemble", "solve", "post", "output"};
+const std::vector<std::string> kStages{"parse", "geometry", "build", "constrain", "assemble", "solve", "post", "output"};
 
 struct Model {
   std::string name, slug, group;
@@ -46,7 +47,7 @@ struct Model {
   // Filled by the run.
   bool ran = false, ok = false;
   std::string failure;
-  json results;        ///< the fastest run's results.json
+  Results results;     ///< the fastest run's results.json
   double load = -1;    ///< 1-minute load average when the kept run started
   std::map<std::string, double> values, errors;
   double max_error = std::numeric_limits<double>::quiet_NaN();
@@ -210,21 +211,19 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
-double stage(const Model& m, const std::string& s) {
-  const auto& st = m.results["stages_seconds"];
-  return st.contains(s) ? st[s].get<double>() : 0.0;
-}
+double stage(const Model& m, const std::string& s) { return m.results.stage_seconds(s); }
 
 long dofs_of(const Model& m, bool pd) {
   long n = 0;
-  for (const auto& [name, b] : m.results["bodies"].items()) {
-    const std::string type = b.value("type", std::string());
-    if ((type == "osb_pd" || type == "bond_pd") == pd) n += b["dofs"].get<long>();
-  }
+  for (const auto& [name, b] : m.results.bodies)
+    if ((b.discretization == "particles") == pd) n += static_cast<long>(b.dofs);
   return n;
 }
 
-long unknowns(const Model& m) { return m.results["dofs"].value("unknowns_solved", m.results["dofs"].value("free", 0L)); }
+long unknowns(const Model& m) {
+  const auto& d = m.results.dofs;
+  return static_cast<long>(d.unknowns_solved ? d.unknowns_solved : d.free);
+}
 
 void run_model(Model& m, const Ladder& l, const BenchOptions& o, int repeat) {
   const fs::path dir = o.out_dir / "models" / m.slug;
@@ -243,9 +242,8 @@ void run_model(Model& m, const Ladder& l, const BenchOptions& o, int repeat) {
       m.failure = "exit " + std::to_string(code) + ": " + last_line(dir / "log.txt");
       return;
     }
-    std::ifstream in(run_dir / "results.json");
-    json res = json::parse(in);
-    const double total = res["stages_seconds"]["total"].get<double>();
+    Results res = read_results(run_dir / "results.json");
+    const double total = res.stage_seconds("total");
     if (total < best) {
       best = total;
       m.results = std::move(res);
@@ -258,12 +256,13 @@ void run_model(Model& m, const Ladder& l, const BenchOptions& o, int repeat) {
   }
   m.ok = true;
   for (const auto& p : l.probes) {
-    if (!m.results["probes"].contains(p)) {
+    auto it = m.results.probes.find(p);
+    if (it == m.results.probes.end()) {
       m.ok = false;
       m.failure = "no probe '" + p + "' in results.json";
       return;
     }
-    m.values[p] = m.results["probes"][p]["displacement"][l.component].get<double>();
+    m.values[p] = it->second.displacement[static_cast<std::size_t>(l.component)];
   }
 }
 
@@ -418,16 +417,16 @@ BenchReport run_bench(const BenchOptions& o) {
     const double total = stage(*m, "total");
     const double share = total > 0 ? dom / total : 0;
     const long fe = dofs_of(*m, false), pd = dofs_of(*m, true);
-    const double peak = m->results["memory"]["peak_rss_mib"].get<double>();
+    const double peak = m->results.peak_rss_mib;
+    const json written = m->results;
     md << "| " << m->name << " | " << fe << " | " << (pd ? std::to_string(pd) : "-") << " | " << unknowns(*m) << " | "
        << fmt_time(stage(*m, "geometry")) << " | " << fmt_time(stage(*m, "build")) << " | "
-       << fmt_time(stage(*m, "assemble")) << " | " << fmt_time(stage(*m, "solve")) << " | " << fmt_time(total) << " | "
+       << fmt_time(stage(*m, "constrain") + stage(*m, "assemble")) << " | " << fmt_time(stage(*m, "solve")) << " | " << fmt_time(total) << " | "
        << fmt("%.0f", peak) << " | " << fmt("%.2f", m->load) << " |";
     csv << '"' << m->name << "\"," << m->group << ',' << fe << ',' << pd << ',' << unknowns(*m);
     for (const auto& s : kStages) csv << ',' << fmt("%.6g", stage(*m, s));
     csv << ',' << fmt("%.6g", total) << ',' << fmt("%.1f", peak) << ',' << fmt("%.2f", m->load) << ','
-        << m->results["solver"].value("name", std::string()) << ','
-        << fmt("%.1f", m->results["solver"].value("factor_mib", 0.0));
+        << m->results.solver.name << ',' << fmt("%.1f", m->results.solver.factor_mib);
     for (const auto& p : l.probes) {
       md << ' ' << fmt("%.6g", m->values[p]) << " |";
       csv << ',' << fmt("%.9g", m->values[p]);
@@ -442,10 +441,10 @@ BenchReport run_bench(const BenchOptions& o) {
     jm["fe_dofs"] = fe;
     jm["pd_dofs"] = pd;
     jm["unknowns"] = unknowns(*m);
-    jm["stages_seconds"] = m->results["stages_seconds"];
+    jm["stages_seconds"] = written["stages_seconds"];
     jm["peak_rss_mib"] = peak;
     jm["load_at_start"] = m->load;
-    jm["solver"] = m->results["solver"];
+    jm["solver"] = written["solver"];
     jm["values"] = m->values;
     jm["errors"] = m->errors;
     jm["max_error"] = std::isfinite(m->max_error) ? json(m->max_error) : json(nullptr);

@@ -7,16 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "core/build_context.hpp"
 #include "core/error.hpp"
-#include "tools/bench.hpp"
-#include "tools/table.hpp"
 #include "core/kernel.hpp"
+#include "core/object_factory.hpp"
 #include "core/particle_set.hpp"
+#include "core/version.hpp"
 #include "geometry/section_mesh.hpp"
 #include "plugins/builtin.hpp"
-#include "tools/outputs.hpp"
-#include "tools/vtu_writer.hpp"
+#include "plugins/outputs/outputs.hpp"
+#include "render/vtu_writer.hpp"
+#include "tools/bench.hpp"
+#include "tools/table.hpp"
 
 namespace {
 
@@ -181,18 +182,22 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   opts.out_dir = a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
   opts.verbosity = a.verbosity;
   opts.show_progress = a.progress;
-  auto result = kernel.run(scene, opts, parse_s);
+  const auto result = kernel.run(scene, opts, parse_s);
   if (a.verbosity > 0) {
-    const auto& r = result.results;
-    std::printf("%s: %zu dofs (%zu free), solved by %s in %.3f s, residual %.2e, total %.3f s\n",
-                file.string().c_str(), static_cast<std::size_t>(r["dofs"]["total"]),
-                static_cast<std::size_t>(r["dofs"]["free"]), std::string(r["solver"]["name"]).c_str(),
-                static_cast<double>(r["stages_seconds"]["solve"]), static_cast<double>(r["solver"]["residual"]),
-                static_cast<double>(r["stages_seconds"]["total"]));
-    for (const auto& [name, p] : r["probes"].items()) {
-      const auto& d = p["displacement"];
-      std::printf("  probe %-8s u = [% .6e, % .6e, % .6e]\n", name.c_str(), static_cast<double>(d[0]),
-                  static_cast<double>(d[1]), static_cast<double>(d[2]));
+    const peribeam::Results& r = result.results;
+    if (r.modal) {
+      std::printf("%s: %zu dofs (%zu free), %zu modes in %.3f s, total %.3f s\n", file.string().c_str(), r.dofs.total,
+                  r.dofs.free, r.modal->modes.size(), r.stage_seconds("solve"), r.stage_seconds("total"));
+      for (const auto& m : r.modal->modes)
+        std::printf("  mode %-3d f = %.6g Hz  (residual %.1e)\n", m.mode, m.frequency_hz, m.residual);
+    } else {
+      std::printf("%s: %zu dofs (%zu free), solved by %s in %.3f s, residual %.2e, total %.3f s\n", file.string().c_str(),
+                  r.dofs.total, r.dofs.free, r.solver.name.c_str(), r.stage_seconds("solve"), r.solver.residual,
+                  r.stage_seconds("total"));
+      for (const auto& [name, p] : r.probes) {
+        const auto& d = p.displacement;
+        std::printf("  probe %-8s u = [% .6e, % .6e, % .6e]\n", name.c_str(), d[0], d[1], d[2]);
+      }
     }
     std::printf("results in %s\n", (opts.out_dir / "results.json").string().c_str());
   }
@@ -222,13 +227,10 @@ int section_command(const Args& a, peribeam::Kernel& kernel) {
   const std::filesystem::path dir =
       a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
   std::filesystem::create_directories(dir);
-  peribeam::BuildContext ctx;
-  ctx.scene_dir = scene->file.parent_path();
-  ctx.verbosity = a.verbosity;
+  peribeam::BuildContext ctx = peribeam::build_context(*scene, a.verbosity, false);
+  const peribeam::ObjectFactory factory(kernel.registry(), ctx);
   for (const auto& p : scene->sections) {
-    const peribeam::TypeInfo* info = kernel.registry().find(peribeam::Kind::section, p.type);
-    if (!info) p.fail("", "unknown section type '" + p.type + "'");
-    auto section = std::dynamic_pointer_cast<peribeam::MeshedSection>(info->factory(p, ctx));
+    auto section = std::dynamic_pointer_cast<peribeam::MeshedSection>(factory.make<peribeam::Section>(peribeam::Kind::section, p));
     if (!section) p.fail("", "section type '" + p.type + "' does not make a meshed section");
     const peribeam::SectionMesh& m = section->mesh;
     const peribeam::SectionProperties& q = section->properties;
@@ -262,24 +264,14 @@ int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
   auto scene = kernel.load(file, a.overrides);
   const std::filesystem::path dir =
       a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
-  peribeam::BuildContext ctx;
-  ctx.scene_dir = scene->file.parent_path();
-  ctx.verbosity = a.verbosity;
-  auto make = [&](peribeam::Kind kind, const peribeam::ParamSet& p) {
-    const peribeam::TypeInfo* info = kernel.registry().find(kind, p.type);
-    if (!info) p.fail("", std::string("unknown ") + peribeam::to_string(kind) + " type '" + p.type + "'");
-    auto obj = info->factory(p, ctx);
-    obj->set_name(p.name);
-    return obj;
-  };
-  for (const auto& p : scene->materials)
-    ctx.materials[p.name] = std::dynamic_pointer_cast<peribeam::Material>(make(peribeam::Kind::material, p));
-  for (const auto& p : scene->sections)
-    ctx.sections[p.name] = std::dynamic_pointer_cast<peribeam::Section>(make(peribeam::Kind::section, p));
+  peribeam::BuildContext ctx = peribeam::build_context(*scene, a.verbosity, false);
+  const peribeam::ObjectFactory factory(kernel.registry(), ctx);
+  factory.make_geometry(*scene);
   std::size_t written = 0;
-  for (const auto& p : scene->bodies) {
-    auto body = std::dynamic_pointer_cast<peribeam::Body>(make(peribeam::Kind::body, p));
-    ctx.bodies[p.name] = body;
+  const auto bodies = factory.make_bodies(*scene);
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const peribeam::ParamSet& p = scene->bodies[k];
+    const auto& body = bodies[k];
     const auto* ps = dynamic_cast<const peribeam::ParticleSet*>(body.get());
     if (!ps) continue;
     const auto x = ps->particle_positions();
@@ -344,7 +336,6 @@ int main(int argc, char** argv) {
     }
     peribeam::Kernel kernel;
     peribeam::register_builtin_plugins(kernel.registry());
-    peribeam::register_outputs(kernel.registry());
     if (a.command == "plugins") return list_plugins(kernel.registry());
     if (a.command == "describe") {
       return describe_type(kernel.registry(), single_argument(a, "peribeam describe TYPE"));
@@ -367,7 +358,7 @@ int main(int argc, char** argv) {
       if (a.positional.empty()) throw peribeam::InputError("usage: peribeam render RESULT_DIR... [-o DIR]");
       std::vector<std::filesystem::path> dirs(a.positional.begin(), a.positional.end());
       const std::filesystem::path out = a.out_dir.empty() ? dirs.front() : std::filesystem::path(a.out_dir);
-      for (const auto& f : peribeam::render_results(kernel, dirs, out))
+      for (const auto& f : peribeam::outputs::render_results(kernel, dirs, out))
         if (a.verbosity > 0) std::printf("wrote %s\n", f.string().c_str());
       return 0;
     }

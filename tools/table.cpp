@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "core/results.hpp"
 
 namespace peribeam {
 
@@ -42,19 +43,17 @@ std::string make_table(const TableOptions& o) {
   std::vector<Row> rows;
   for (const auto& run : o.runs) {
     const auto file = std::filesystem::is_directory(run) ? run / "results.json" : run;
-    const auto r = read_json(file);
+    const Results r = read_results(file);
     Row row;
-    row.key = std::filesystem::path(r.value("scene", std::string())).stem().string();
-    row.model = r.value("title", row.key);
-    for (const auto& [name, b] : r["bodies"].items()) {
-      const std::string type = b.value("type", std::string());
-      (type == "osb_pd" || type == "bond_pd" ? row.pd : row.fe) += b["dofs"].get<long>();
-    }
+    row.key = std::filesystem::path(r.scene).stem().string();
+    row.model = r.title.empty() ? row.key : r.title;
+    for (const auto& [name, b] : r.bodies) (b.discretization == "particles" ? row.pd : row.fe) += static_cast<long>(b.dofs);
     for (const auto& [probe, value] : {std::pair{o.probe_a, &row.a}, std::pair{o.probe_b, &row.b}}) {
-      if (!r["probes"].contains(probe)) throw InputError(file.string() + ": no probe '" + probe + "'");
-      *value = -r["probes"][probe]["displacement"][2].get<double>();
+      auto it = r.probes.find(probe);
+      if (it == r.probes.end()) throw InputError(file.string() + ": no probe '" + probe + "'");
+      *value = -it->second.displacement[2];
     }
-    row.seconds = r["stages_seconds"]["total"].get<double>();
+    row.seconds = r.stage_seconds("total");
     if (ref.contains("rows") && ref["rows"].contains(row.key)) {
       const auto& s = ref["rows"][row.key];
       row.has_ref = true;

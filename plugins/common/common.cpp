@@ -95,10 +95,16 @@ void register_plugin(Registry& reg) {
     Schema s;
     s.required("youngs_modulus", ParamType::real, "Young's modulus E").with_unit("stress (MPa with mm, N)").positive();
     s.required("poisson_ratio", ParamType::real, "Poisson's ratio ν").in_range(-1.0, 0.5, true, true);
-    reg.add_type<Material>(Kind::material, "isotropic", "linear elastic isotropic material (E, ν)", s,
+    s.add("density", ParamType::real, "mass density ρ, needed by dynamic analyses (modal)")
+        .with_unit("mass/length³ (t/mm³ with mm, N, MPa)")
+        .positive();
+    reg.add_type<Material>(Kind::material, "isotropic", "linear elastic isotropic material (E, ν, optional ρ)", s,
                            [](const ParamSet& p, BuildContext&) {
-                             return std::make_shared<IsotropicMaterial>(p.real("youngs_modulus"), p.real("poisson_ratio"));
+                             std::optional<double> rho;
+                             if (p.has("density")) rho = p.real("density");
+                             return std::make_shared<IsotropicMaterial>(p.real("youngs_modulus"), p.real("poisson_ratio"), rho);
                            });
+    reg.set_default(Kind::material, "isotropic");
   }
   {
     Schema s;
@@ -146,6 +152,7 @@ void register_plugin(Registry& reg) {
                                  out->set_tolerance(p.real("tolerance"));
                                  return out;
                                });
+    reg.set_default(Kind::solver, "cholmod");
   }
   {
     Schema s;
@@ -155,7 +162,9 @@ void register_plugin(Registry& reg) {
         .choices = {"saddle_point", "eliminate"};
     reg.add_type<LinearSolver>(Kind::solver, "umfpack", "UMFPACK sparse LU (general and saddle-point systems)", s,
                                [](const ParamSet& p, BuildContext&) {
-                                 auto out = std::shared_ptr<LinearSolver>(make_umfpack_solver());
+                                 auto out = std::shared_ptr<LinearSolver>(make_umfpack_solver(
+                                     p.string("constraints") == "eliminate" ? ConstraintMethod::eliminate
+                                                                            : ConstraintMethod::saddle_point));
                                  out->set_tolerance(p.real("tolerance"));
                                  return out;
                                });

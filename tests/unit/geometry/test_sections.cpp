@@ -12,7 +12,7 @@
 #include "geometry/quadrature.hpp"
 #include "geometry/section_gmsh.hpp"
 #include "tests/support/test_support.hpp"
-#include "tools/vtu_writer.hpp"
+#include "render/vtu_writer.hpp"
 
 namespace peribeam {
 namespace {

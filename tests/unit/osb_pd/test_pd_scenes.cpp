@@ -48,10 +48,10 @@ constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]
 loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 10, 0]}]
 )", &r);
   ASSERT_EQ(err, "");
-  EXPECT_EQ(r.results["bodies"]["b"]["particles"], 4 * 8 * 4);
-  EXPECT_EQ(r.results["bodies"]["b"]["surface_correction"]["type"], "none");
+  EXPECT_EQ(r.results.bodies.at("b").facts["particles"], 4 * 8 * 4);
+  EXPECT_EQ(r.results.bodies.at("b").facts["surface_correction"]["type"], "none");
   // The applied force equals the requested total (relative 1e-12).
-  EXPECT_NEAR(double(r.results["loads"]["applied_force"][1]), 10.0, 1e-12);
+  EXPECT_NEAR(r.results.loads.applied_force[1], 10.0, 1e-12);
   // Pulled in +y: the loaded end moves in +y.
   const Eigen::VectorXd u = r.body_displacement(*r.bodies[0]);
   EXPECT_GT(u[3 * (4 * 8 * 4 - 1) + 1], 0);
@@ -71,13 +71,13 @@ loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 3, 
     RunResult d, c;
     ASSERT_EQ(run_scene(body, rest, &d), "");
     ASSERT_EQ(run_scene(body, rest + "solver: {type: cg, preconditioner: bond_factor, tolerance: 1e-10}\n", &c), "");
-    EXPECT_EQ(c.results["solver"]["name"], "cg");
+    EXPECT_EQ(c.results.solver.name, "cg");
     const Eigen::VectorXd ud = d.body_displacement(*d.bodies[0]), uc = c.body_displacement(*c.bodies[0]);
     EXPECT_LT((uc - ud).norm() / ud.norm(), 1e-8) << corr;
-    const long it = c.results["solver"]["iterations"].get<long>();
+    const long it = c.results.solver.iterations;
     std::printf("[ bond_factor CG ] surface_correction %s: %ld iterations to 1e-10\n", corr, it);
     EXPECT_LE(it, std::string(corr) == "none" ? 12 : 30) << corr;
-    EXPECT_GT(c.results["solver"]["factor_nnz"].get<double>(), 0) << corr;
+    EXPECT_GT(c.results.solver.factor_nnz, 0) << corr;
   }
 }
 
@@ -88,7 +88,7 @@ constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]
 loads: [{type: body_force, body: b, at: {y: [4, 8]}, force_density: [0, 0, -2]}]
 )", &r), "");
   // Layers y = 4.5 … 7.5: 4 layers of 16 particles of volume 1: resultant −2·64 (relative 1e-12).
-  EXPECT_NEAR(double(r.results["loads"]["applied_force"][2]), -128.0, 1e-10);
+  EXPECT_NEAR(r.results.loads.applied_force[2], -128.0, 1e-10);
 }
 
 TEST(PdScenes, GuardsNameWhatIsWrong) {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.hpp"
-#include "tools/figures.hpp"
+#include "render/figures.hpp"
 
 using namespace peribeam;
 

@@ -9,9 +9,9 @@
 
 #include "core/error.hpp"
 #include "tests/support/test_support.hpp"
-#include "tools/figures.hpp"
-#include "tools/outputs.hpp"
-#include "tools/vtu_writer.hpp"
+#include "render/figures.hpp"
+#include "plugins/outputs/outputs.hpp"
+#include "render/vtu_writer.hpp"
 
 namespace peribeam {
 namespace {
@@ -61,7 +61,6 @@ struct SceneRun {
 
 SceneRun run_scene(const std::string& tag, const char* text) {
   Kernel k = test::make_kernel();
-  register_outputs(k.registry());
   const auto dir = test::temp_dir(tag);
   const auto file = test::write_text(dir / (tag + ".yaml"), text);
   RunOptions o;
@@ -113,7 +112,7 @@ TEST(Outputs, BeamVtuReadBackGivesProbeValues) {
   EXPECT_EQ(g.cell_types.size(), 3u * 4u);  // 3 elements × 4 L9 cells, one triquadratic hex each
   EXPECT_EQ(g.cell_types.front(), VtuCell::triquadratic_hexahedron);
   for (const char* probe : {"corner", "mid"}) {
-    const auto& pj = r.results["probes"][probe];
+    const auto& pj = nlohmann::json(r.results)["probes"][probe];
     const std::size_t k = nearest(g, pj["point"]);
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(array(g, "displacement").values[3 * k + c], static_cast<double>(pj["displacement"][c]), 1e-12) << probe;
@@ -128,7 +127,7 @@ TEST(Outputs, BeamVtuReadBackGivesProbeValues) {
 TEST(Outputs, ParticleVtuReadBackGivesProbeValues) {
   const SceneRun r = run_scene("fig_pd_vtu", kBlock);
   const VtuGrid g = read_vtu(r.dir / "body_block.vtu");
-  const auto& pj = r.results["probes"]["tip"];
+  const auto& pj = nlohmann::json(r.results)["probes"]["tip"];
   const std::size_t k = nearest(g, pj["point"]);
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(array(g, "displacement").values[3 * k + c], static_cast<double>(pj["displacement"][c]), 1e-12);
@@ -215,7 +214,6 @@ TEST(Figures, LinePlotShowsEverySeries) {
 
 TEST(Figures, LinePlotOfAStressIsRejectedAtTheScene) {
   Kernel k = test::make_kernel();
-  register_outputs(k.registry());
   const auto dir = test::temp_dir("fig_bad");
   std::string text = kBeam;
   text = text.substr(0, text.find("outputs:")) + "outputs: [{type: figure, view: line, field: von_mises}]\n";

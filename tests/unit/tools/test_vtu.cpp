@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "tests/support/test_support.hpp"
-#include "tools/vtu_writer.hpp"
+#include "render/vtu_writer.hpp"
 
 using namespace peribeam;
 

@@ -43,8 +43,8 @@ TEST(SpringChain, TipLoadMatchesClosedFormEverywhere) {
     EXPECT_NEAR(u[3 * k + 1], 5 * (y - 2) / 250, 1e-13);  // F·(y − y0)/EA
     EXPECT_NEAR(u[3 * k + 0], 1.5 * (y - 2) / 40, 1e-13);  // F·(y − y0)/GA
   }
-  EXPECT_NEAR(r.results["probes"]["p"]["displacement"][1].get<double>(), 5 * 7.5 / 250, 1e-13);
-  EXPECT_LT(r.results["solver"]["residual"].get<double>(), 1e-12);
+  EXPECT_NEAR(r.results.probes.at("p").displacement[1], 5 * 7.5 / 250, 1e-13);
+  EXPECT_LT(r.results.solver.residual, 1e-12);
 }
 
 TEST(SpringChain, PrescribedDisplacementIsLifted) {
@@ -61,8 +61,8 @@ TEST(SpringChain, PrescribedDisplacementIsLifted) {
 TEST(SpringChain, TiedChainsAgreeBetweenEliminationAndSaddlePoint) {
   RunResult e = run_text(kTied);
   RunResult s = run_text(kTied, {{"solver", "{type: umfpack, constraints: saddle_point}"}});
-  EXPECT_EQ(e.results["solver"]["constraint_method"], "eliminate");
-  EXPECT_EQ(s.results["solver"]["constraint_method"], "saddle_point");
+  EXPECT_EQ(e.results.solver.constraint_method, "eliminate");
+  EXPECT_EQ(s.results.solver.constraint_method, "saddle_point");
   // Series springs: u_tip = F (L_a/EA_a + L_b/EA_b).
   const double uy = 6 * (10.0 / 100 + 10.0 / 300);
   const double uz = -2 * (10.0 / 50 + 10.0 / 20);
@@ -76,7 +76,7 @@ TEST(SpringChain, TiedChainsAgreeBetweenEliminationAndSaddlePoint) {
     EXPECT_NEAR(f[2].get<double>(), 2.0, 1e-9);
   }
   EXPECT_LT((e.solution.u - s.solution.u).norm() / s.solution.u.norm(), 1e-8);
-  EXPECT_EQ(e.results["dofs"]["multipliers"], 3);
-  EXPECT_EQ(e.results["dofs"]["unknowns_solved"], 3 * 5 - 3 + 3 * 4 - 3);
-  EXPECT_EQ(s.results["dofs"]["unknowns_solved"], 3 * 5 - 3 + 3 * 4 + 3);
+  EXPECT_EQ(e.results.dofs.multipliers, 3u);
+  EXPECT_EQ(e.results.dofs.unknowns_solved, 3u * 5 - 3 + 3 * 4 - 3);
+  EXPECT_EQ(s.results.dofs.unknowns_solved, 3u * 5 - 3 + 3 * 4 + 3);
 }

@@ -63,7 +63,7 @@ RunResult run(const std::string& text, const std::vector<Override>& ov) {
 }
 
 double u(const RunResult& r, const char* probe, int c) {
-  return r.results["probes"][probe]["displacement"][c].get<double>();
+  return r.results.probes.at(probe).displacement[c];
 }
 
 }  // namespace
@@ -82,7 +82,7 @@ TEST(CouplingPatch, ReproducesTheFeBarAndCarriesTheLoadThroughTheBlock) {
     EXPECT_NEAR(tip, 1.0, 0.005) << c.name;
     EXPECT_NEAR(in_pd, 1.0, 0.01) << c.name;
     // The block carries the whole load: what enters at one end leaves at the other.
-    const auto& cj = cp.results["couplings"][0];
+    const auto& cj = nlohmann::json(cp.results)["couplings"][0];
     const double load = c.c == 1 ? 10.0 : -1.0;
     EXPECT_NEAR(cj["force_on_particles_below_mid_y"][c.c].get<double>(), -load, 1e-6 * std::abs(load)) << c.name;
     EXPECT_NEAR(cj["force_on_particles_above_mid_y"][c.c].get<double>(), load, 1e-6 * std::abs(load)) << c.name;
@@ -96,7 +96,7 @@ TEST(CouplingPatch, EliminationAndSaddlePointAgree) {
   saddle.push_back({"solver", "{type: umfpack, constraints: saddle_point}"});
   RunResult e = run(coupled(), bend);
   RunResult s = run(coupled(), saddle);
-  EXPECT_EQ(s.results["solver"]["constraint_method"], "saddle_point");
+  EXPECT_EQ(s.results.solver.constraint_method, "saddle_point");
   EXPECT_LT((e.solution.u - s.solution.u).norm() / s.solution.u.norm(), 1e-8);
   ASSERT_EQ(e.solution.lambda.size(), s.solution.lambda.size());
   double lmax = 0, dmax = 0;
@@ -117,22 +117,22 @@ TEST(CouplingPatch, BondFactorCgUnderEliminationAgreesWithCholmod) {
   cg.push_back({"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-9}"});
   RunResult d = run(coupled(), bend);
   RunResult c = run(coupled(), cg);
-  EXPECT_EQ(c.results["solver"]["name"], "cg");
-  EXPECT_EQ(c.results["solver"]["constraint_method"], "eliminate");
+  EXPECT_EQ(c.results.solver.name, "cg");
+  EXPECT_EQ(c.results.solver.constraint_method, "eliminate");
   const double diff = (c.solution.u - d.solution.u).norm() / d.solution.u.norm();
-  const long it = c.results["solver"]["iterations"].get<long>();
+  const long it = c.results.solver.iterations;
   std::printf("[ bond_factor CG, coupled bar ] %ld iterations to 1e-9, u differs from CHOLMOD's by %.2e\n", it, diff);
   EXPECT_LT(diff, 1e-7);
   EXPECT_LE(it, 40);
-  EXPECT_LT(c.results["assembly"]["preconditioner_operator"]["matrix_nnz"].get<double>(),
-            0.6 * c.results["assembly"]["matrix_nnz"].get<double>());
+  EXPECT_LT(double(c.results.assembly.preconditioner_operator->matrix_nnz),
+            0.6 * double(c.results.assembly.matrix_nnz));
   // Asked for a residual below the floor: accepted once the backward error is at round-off.
   cg.back() = {"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-12}"};
   RunResult f = run(coupled(), cg);
   std::printf("[ bond_factor CG, coupled bar ] tolerance 1e-12: residual %.2e, backward error %.2e\n",
-              f.results["solver"]["residual"].get<double>(), f.results["solver"]["backward_error"].get<double>());
-  EXPECT_LE(f.results["solver"]["backward_error"].get<double>(), 1e-14);
-  EXPECT_GT(f.results["solver"]["residual"].get<double>(), 1e-11);  // the floor: the acceptance path was taken
+              f.results.solver.residual, f.results.solver.backward_error);
+  EXPECT_LE(f.results.solver.backward_error, 1e-14);
+  EXPECT_GT(f.results.solver.residual, 1e-11);  // the floor: the acceptance path was taken
   EXPECT_LT((f.solution.u - d.solution.u).norm() / d.solution.u.norm(), 1e-9);
 }
 
@@ -294,8 +294,8 @@ TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
       std::printf("[ coupled / FE-only ] %s, %s: tip %.5f\n", name, c == 1 ? "axial" : "bending", tip);
       const int blocks = std::string(name) == "two blocks" ? 2 : 1;
       EXPECT_NEAR(tip, 1.0, 0.005 * blocks) << name;
-      ASSERT_EQ(cp.results["couplings"].size(), 2u);
-      for (const auto& cj : cp.results["couplings"]) {
+      ASSERT_EQ(nlohmann::json(cp.results)["couplings"].size(), 2u);
+      for (const auto& cj : nlohmann::json(cp.results)["couplings"]) {
         // Each tie carries the load across: the particles it holds receive it in total (two-sided
         // block: ±load on its two ends; one-sided tie of the split beam: the load once).
         const double below = cj["force_on_particles_below_mid_y"][c].get<double>();

@@ -83,7 +83,7 @@ PdResult run_block(double dx, const char* correction = "none") {
     v += ps->particle_volumes()[p];
   }
   EXPECT_NEAR(v, 100.0, 1e-9);
-  PdResult out{r.results["probes"]["tip"]["displacement"][2].get<double>(), s / v};
+  PdResult out{r.results.probes.at("tip").displacement[2], s / v};
   std::filesystem::remove_all(dir);
   return out;
 }

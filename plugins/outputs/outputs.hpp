@@ -7,20 +7,22 @@
 #include <vector>
 
 #include "core/kernel.hpp"
-#include "tools/figures.hpp"
-#include "tools/vtu_writer.hpp"
+#include "core/run_result.hpp"
+#include "render/figures.hpp"
+#include "render/vtu_writer.hpp"
 
-namespace peribeam {
+namespace peribeam::outputs {
 
-/// Registers output types vtu, axis_csv and figure (plugin name "outputs").
-void register_outputs(Registry& registry);
+/// Registers output types vtu, axis_csv and figure.
+void register_plugin(Registry& registry);
 
 /// The grid of run.bodies[k] with its fields: a solid (Body::output_mesh) with point arrays
 /// displacement, displacement_magnitude, strain and stress (3×3 tensors, 9 components), von_mises;
 /// or a particle set as vertices with displacement, displacement_magnitude, volume, the body's
 /// particle_fields, interface (1 for particles in a coupling's constraints), and strain, stress,
 /// von_mises from the nonlocal deformation gradient over the horizon (when the material is
-/// isotropic). Empty when the body shows nothing.
+/// isotropic) — these from the static solution, when the run has one — and one 3-component array
+/// per RunResult::fields entry (mode_1, ...). Empty when the body shows nothing.
 VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells);
 
 /// Line data along a body's axis: y and u_x, u_y, u_z at Body::output_mesh's axis points (NaN
@@ -29,8 +31,8 @@ struct AxisLine {
   std::string body;
   std::vector<double> y, ux, uy, uz;
 };
-/// Axis lines of every body that has an axis.
-std::vector<AxisLine> axis_lines(const RunResult& run);
+/// Axis lines of every body that has an axis, of the static solution or of a global field.
+std::vector<AxisLine> axis_lines(const RunResult& run, const Eigen::VectorXd* field = nullptr);
 
 /// What `peribeam render` does: for one folder, re-renders the figure outputs of its
 /// scene.resolved.yaml (or a deformed view when it lists none) from the written .vtu and CSV
@@ -39,4 +41,4 @@ std::vector<AxisLine> axis_lines(const RunResult& run);
 std::vector<std::filesystem::path> render_results(const Kernel& kernel, const std::vector<std::filesystem::path>& dirs,
                                                   const std::filesystem::path& out_dir);
 
-}  // namespace peribeam
+}  // namespace peribeam::outputs

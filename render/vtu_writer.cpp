@@ -1,4 +1,4 @@
-#include "tools/vtu_writer.hpp"
+#include "render/vtu_writer.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/vtu_writer.hpp"
+#include "render/vtu_writer.hpp"
 
 namespace peribeam {
 

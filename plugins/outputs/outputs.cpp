@@ -1,4 +1,4 @@
-#include "tools/outputs.hpp"
+#include "plugins/outputs/outputs.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -17,9 +17,12 @@
 #include "core/files.hpp"
 #include "core/material.hpp"
 #include "core/model.hpp"
+#include "core/object_factory.hpp"
+#include "core/output.hpp"
+#include "core/results.hpp"
 #include "core/particle_set.hpp"
 
-namespace peribeam {
+namespace peribeam::outputs {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -154,12 +157,31 @@ AxisLine read_line_csv(const std::filesystem::path& path, std::string body) {
   return l;
 }
 
-/// Titles say which run a figure shows: scene file, title and the bodies' models.
-std::string run_title(const nlohmann::json& results) {
-  std::string scene = std::filesystem::path(results.value("scene", std::string())).stem().string();
-  std::string t = scene;
-  if (const std::string title = results.value("title", std::string()); !title.empty()) t += " - " + title;
+/// Titles say which run a figure shows: scene file and title.
+std::string run_title(const Results& results) {
+  std::string t = std::filesystem::path(results.scene).stem().string();
+  if (!results.title.empty()) t += " - " + results.title;
   return t;
+}
+
+/// Makes the grid's "displacement" (and its magnitude) the mode shape `mode` (1-based), from the
+/// point array "mode_<mode>" that vtu files and body_grid carry for modal runs.
+void use_mode(VtuGrid& g, int mode, const std::string& where) {
+  const std::string name = "mode_" + std::to_string(mode);
+  const VtuArray* a = find_array(g, name);
+  if (!a) throw InputError(where + ": no point array '" + name + "' (the run has fewer modes, or is not modal)");
+  VtuArray d{"displacement", 3, a->values};
+  g.point_data.erase(std::remove_if(g.point_data.begin(), g.point_data.end(),
+                                    [](const VtuArray& x) { return x.name == "displacement" || x.name == "displacement_magnitude"; }),
+                     g.point_data.end());
+  g.point_data.insert(g.point_data.begin(), std::move(d));
+  add_magnitude(g);
+}
+
+/// CSV file of a body's axis line: line_<body>.csv for the static solution, line_<body>_<field>.csv
+/// for a field of a modal run.
+std::string line_file(const std::string& body, const std::string& field) {
+  return "line_" + body + (field.empty() ? "" : "_" + field) + ".csv";
 }
 
 class VtuOutput : public Output {
@@ -187,11 +209,15 @@ class AxisCsvOutput : public Output {
  public:
   std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const override {
     std::vector<std::string> files;
-    for (const auto& l : axis_lines(run)) {
-      const std::string f = "line_" + l.body + ".csv";
-      write_line_csv(dir / f, l);
-      files.push_back(f);
-    }
+    auto put = [&](const Eigen::VectorXd* field, const std::string& name) {
+      for (const auto& l : axis_lines(run, field)) {
+        const std::string f = line_file(l.body, name);
+        write_line_csv(dir / f, l);
+        files.push_back(f);
+      }
+    };
+    if (run.solution.u.size() > 0) put(nullptr, "");
+    for (const auto& f : run.fields) put(&f.values, f.name);
     return files;
   }
 };
@@ -211,35 +237,59 @@ class FigureOutput : public Output {
     style_.background = {bg[0], bg[1], bg[2]};
     style_.camera = p.string("camera");
     style_.zoom = p.real("zoom");
+    mode_ = static_cast<int>(p.integer("mode"));
+    if (mode_ > 0 && field_ != "displacement_magnitude" && field_.rfind("u_", 0) != 0)
+      p.fail("field", "a mode shape is drawn with displacement_magnitude, u_x, u_y or u_z, not '" + field_ + "'");
+    const std::string suffix = mode_ > 0 ? "_mode" + std::to_string(mode_) : "";
     if (p.has("file")) file_ = p.string("file");
-    else if (view_ == "deformed") file_ = "deformed_" + field_ + ".png";
-    else if (view_ == "section_stress") file_ = "section_" + field_ + "_y" + format_number(p.real("y")) + ".png";
-    else file_ = "line_" + field_ + ".png";
+    else if (view_ == "deformed") file_ = "deformed_" + field_ + suffix + ".png";
+    else if (view_ == "section_stress") file_ = "section_" + field_ + suffix + "_y" + format_number(p.real("y")) + ".png";
+    else file_ = "line_" + field_ + suffix + ".png";
     if (std::filesystem::path(file_).extension() != ".png") p.fail("file", "figure files are PNG: name them *.png");
   }
 
   std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const override {
+    const Eigen::VectorXd* field = nullptr;
+    if (mode_ > 0) {
+      if (static_cast<std::size_t>(mode_) > run.fields.size())
+        p_.fail("mode", "mode " + std::to_string(mode_) + " asked for, but the run computed " +
+                            std::to_string(run.fields.size()) + " mode shapes");
+      field = &run.fields[static_cast<std::size_t>(mode_ - 1)].values;
+    } else if (run.solution.u.size() == 0) {
+      p_.fail("mode", "this run has no static solution to draw: choose a mode shape (mode: 1, 2, ...)");
+    }
     std::vector<FigureBody> bodies;
     if (view_ != "line")
       for (std::size_t k = 0; k < run.bodies.size(); ++k) {
         VtuGrid g = body_grid(run, k, static_cast<int>(p_.integer("axial_cells")));
-        if (!g.points.empty()) bodies.push_back(to_figure_body(run.bodies[k]->name(), std::move(g)));
+        if (g.points.empty()) continue;
+        if (mode_ > 0) use_mode(g, mode_, "body '" + run.bodies[k]->name() + "'");
+        bodies.push_back(to_figure_body(run.bodies[k]->name(), std::move(g)));
       }
-    draw(run.results, bodies, axis_lines(run), dir / file_);
+    draw(run.results, bodies, axis_lines(run, field), dir / file_);
     return {file_};
   }
 
   /// Draws from the files of a result folder (peribeam render).
   std::filesystem::path redraw(const std::filesystem::path& dir, const std::filesystem::path& out_dir) const {
-    const nlohmann::json results = read_results(dir);
+    const Results results = read_results(dir / "results.json");
     std::vector<FigureBody> bodies;
     std::vector<AxisLine> lines;
-    for (const auto& f : results.value("files", std::vector<std::string>{})) {
+    const std::string suffix = mode_ > 0 ? "_mode_" + std::to_string(mode_) : "";
+    for (const auto& f : results.files) {
       const std::filesystem::path path = dir / f;
-      if (f.rfind("body_", 0) == 0 && path.extension() == ".vtu")
-        bodies.push_back(to_figure_body(path.stem().string().substr(5), read_vtu(path)));
-      else if (f.rfind("line_", 0) == 0 && path.extension() == ".csv")
-        lines.push_back(read_line_csv(path, path.stem().string().substr(5)));
+      if (f.rfind("body_", 0) == 0 && path.extension() == ".vtu") {
+        VtuGrid g = read_vtu(path);
+        if (mode_ > 0) use_mode(g, mode_, path.string());
+        bodies.push_back(to_figure_body(path.stem().string().substr(5), std::move(g)));
+      } else if (f.rfind("line_", 0) == 0 && path.extension() == ".csv") {
+        const std::string stem = path.stem().string().substr(5);
+        const bool is_mode = stem.find("_mode_") != std::string::npos;
+        if (mode_ > 0 && stem.size() > suffix.size() && stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) == 0)
+          lines.push_back(read_line_csv(path, stem.substr(0, stem.size() - suffix.size())));
+        else if (mode_ == 0 && !is_mode)
+          lines.push_back(read_line_csv(path, stem));
+      }
     }
     if (view_ != "line" && bodies.empty())
       throw InputError(dir.string() + ": no body_*.vtu files (add {type: vtu} to the scene's outputs)");
@@ -249,21 +299,16 @@ class FigureOutput : public Output {
     return out_dir / file_;
   }
 
-  static nlohmann::json read_results(const std::filesystem::path& dir) {
-    std::ifstream in(dir / "results.json");
-    if (!in) throw InputError(dir.string() + ": no results.json (not a result folder of peribeam run)");
-    try {
-      return nlohmann::json::parse(in);
-    } catch (const std::exception& e) {
-      throw InputError((dir / "results.json").string() + ": " + e.what());
-    }
-  }
-
  private:
-  void draw(const nlohmann::json& results, std::vector<FigureBody>& bodies, const std::vector<AxisLine>& lines,
+  void draw(const Results& results, std::vector<FigureBody>& bodies, const std::vector<AxisLine>& lines,
             const std::filesystem::path& png) const {
     FigureStyle style = style_;
     std::string title = p_.has("title") ? p_.string("title") : run_title(results);
+    if (mode_ > 0) {
+      title += " - mode " + std::to_string(mode_);
+      if (results.modal && static_cast<std::size_t>(mode_) <= results.modal->modes.size())
+        title += ": " + format_number(results.modal->modes[static_cast<std::size_t>(mode_ - 1)].frequency_hz) + " Hz";
+    }
     if (view_ == "line") {
       LinePlot plot;
       plot.x_label = "y (length)";
@@ -296,6 +341,7 @@ class FigureOutput : public Output {
 
   ParamSet p_;
   std::string view_, field_, file_;
+  int mode_ = 0;
   FigureStyle style_;
 };
 
@@ -303,9 +349,25 @@ class FigureOutput : public Output {
 
 VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
   const Body& b = *run.bodies[k];
-  const Eigen::VectorXd u = run.body_displacement(b);
+  const bool has_static = run.solution.u.size() > 0;
+  const Eigen::VectorXd u = has_static ? run.body_displacement(b) : Eigen::VectorXd();
   const std::span<const double> us(u.data(), static_cast<std::size_t>(u.size()));
+  std::vector<Eigen::VectorXd> field_values;
+  for (const auto& f : run.fields) field_values.push_back(run.body_values(b, &f.values));
   VtuGrid g;
+  // Strain and stress from the body itself (Body::sample: for PD the family's least-squares strain,
+  // with bonds cut by cracks left out), so probes, files and figures agree.
+  VtuArray strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
+  auto add_stress = [&](const Sample& s) {
+    push_tensor(strain.values, s.strain.value_or(Vec6::Constant(nan)), 0.5);
+    push_tensor(stress.values, s.stress.value_or(Vec6::Constant(nan)), 1.0);
+    vm.values.push_back(s.stress ? von_mises(*s.stress) : nan);
+  };
+  auto add_displacement = [&](VtuArray disp) {
+    if (!has_static) return;
+    g.point_data.push_back(std::move(disp));
+    add_magnitude(g);
+  };
   if (const auto* ps = dynamic_cast<const ParticleSet*>(&b)) {
     const auto x = ps->particle_positions();
     for (std::size_t p = 0; p < x.size(); ++p) {
@@ -313,13 +375,12 @@ VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
       g.cell_types.push_back(VtuCell::vertex);
       g.cells.push_back({static_cast<long>(p)});
     }
-    g.point_data.push_back({"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())});
-    add_magnitude(g);
+    add_displacement({"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())});
     const auto vol = ps->particle_volumes();
     g.point_data.push_back({"volume", 1, std::vector<double>(vol.begin(), vol.end())});
     for (auto& [name, values] : ps->particle_fields()) g.point_data.push_back({name, 1, std::move(values)});
-    for (auto& [name, values] : ps->particle_state_fields(std::span<const double>(u.data(), static_cast<std::size_t>(u.size()))))
-      g.point_data.push_back({name, 1, std::move(values)});
+    if (has_static)
+      for (auto& [name, values] : ps->particle_state_fields(us)) g.point_data.push_back({name, 1, std::move(values)});
     VtuArray iface{"interface", 1, std::vector<double>(x.size(), 0.0)};
     for (const auto& c : run.couplings)
       for (const auto& mpc : c->constraints()) {
@@ -328,54 +389,56 @@ VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
           if (m.body == &b) iface.values[m.dof / 3] = 1;
       }
     g.point_data.push_back(std::move(iface));
-    // Strain and stress from the body itself (Body::sample: the family's least-squares strain,
-    // with bonds cut by cracks left out), so probes, files and figures agree.
-    VtuArray strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
-    for (std::size_t p = 0; p < x.size(); ++p) {
-      const Sample s = b.sample(x[p], us);
-      push_tensor(strain.values, s.strain.value_or(Vec6::Constant(nan)), 0.5);
-      push_tensor(stress.values, s.stress.value_or(Vec6::Constant(nan)), 1.0);
-      vm.values.push_back(s.stress ? von_mises(*s.stress) : nan);
+    if (has_static) {
+      for (std::size_t p = 0; p < x.size(); ++p) add_stress(b.sample(x[p], us));
+      g.point_data.push_back(std::move(strain));
+      g.point_data.push_back(std::move(stress));
+      g.point_data.push_back(std::move(vm));
     }
-    g.point_data.push_back(std::move(strain));
-    g.point_data.push_back(std::move(stress));
-    g.point_data.push_back(std::move(vm));
+    for (std::size_t f = 0; f < run.fields.size(); ++f)
+      g.point_data.push_back({run.fields[f].name, 3, std::vector<double>(field_values[f].data(), field_values[f].data() + field_values[f].size())});
     return g;
   }
   const OutputMesh m = b.output_mesh(axial_cells);
   if (m.points.empty()) return g;
-  VtuArray disp{"displacement", 3, {}}, strain{"strain", 9, {}}, stress{"stress", 9, {}}, vm{"von_mises", 1, {}};
-  bool has_stress = true;
+  VtuArray disp{"displacement", 3, {}};
+  std::vector<VtuArray> fields;
+  for (const auto& f : run.fields) fields.push_back({f.name, 3, {}});
   for (const auto& x : m.points) {
     g.points.insert(g.points.end(), {x[0], x[1], x[2]});
-    const Sample s = b.sample(x, us);
-    disp.values.insert(disp.values.end(), {s.displacement[0], s.displacement[1], s.displacement[2]});
-    push_tensor(strain.values, s.strain.value_or(Vec6::Constant(nan)), 0.5);
-    push_tensor(stress.values, s.stress.value_or(Vec6::Constant(nan)), 1.0);
-    vm.values.push_back(s.stress ? von_mises(*s.stress) : nan);
-    has_stress = has_stress && s.stress.has_value();
+    if (has_static) {
+      const Sample s = b.sample(x, us);
+      disp.values.insert(disp.values.end(), {s.displacement[0], s.displacement[1], s.displacement[2]});
+      add_stress(s);
+    }
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      const auto& v = field_values[f];
+      const Vec3 d = b.sample(x, std::span<const double>(v.data(), static_cast<std::size_t>(v.size()))).displacement;
+      fields[f].values.insert(fields[f].values.end(), {d[0], d[1], d[2]});
+    }
   }
   for (std::size_t c = 0; c < m.cells.size(); ++c) {
     g.cell_types.push_back(static_cast<VtuCell>(m.cell_types[c]));
     g.cells.push_back(m.cells[c]);
   }
-  g.point_data.push_back(std::move(disp));
-  add_magnitude(g);
-  g.point_data.push_back(std::move(strain));
-  g.point_data.push_back(std::move(stress));
-  g.point_data.push_back(std::move(vm));
-  (void)has_stress;
+  add_displacement(std::move(disp));
+  if (has_static) {
+    g.point_data.push_back(std::move(strain));
+    g.point_data.push_back(std::move(stress));
+    g.point_data.push_back(std::move(vm));
+  }
+  for (auto& f : fields) g.point_data.push_back(std::move(f));
   return g;
 }
 
-std::vector<AxisLine> axis_lines(const RunResult& run) {
+std::vector<AxisLine> axis_lines(const RunResult& run, const Eigen::VectorXd* field) {
   std::vector<AxisLine> out;
   for (const auto& bp : run.bodies) {
     const Body& b = *bp;
     if (dynamic_cast<const ParticleSet*>(&b)) continue;
     const OutputMesh m = b.output_mesh(1);
     if (m.axis.empty()) continue;
-    const Eigen::VectorXd u = run.body_displacement(b);
+    const Eigen::VectorXd u = run.body_values(b, field);
     const std::span<const double> us(u.data(), static_cast<std::size_t>(u.size()));
     AxisLine l;
     l.body = b.name();
@@ -394,8 +457,7 @@ std::vector<AxisLine> axis_lines(const RunResult& run) {
   return out;
 }
 
-void register_outputs(Registry& reg) {
-  reg.set_current_plugin("outputs");
+void register_plugin(Registry& reg) {
   auto axial = [](Schema& s) {
     s.optional("axial_cells", ParamType::integer, 1L, "cells per beam element along the axis in the reconstructed solid")
         .in_range(1.0, 16.0);
@@ -404,12 +466,15 @@ void register_outputs(Registry& reg) {
     Schema s;
     axial(s);
     reg.add_type<Output>(Kind::output, "vtu",
-                         "ParaView files: body_<name>.vtu per body (beam solids, PD particles) and bodies.pvd", s,
+                         "ParaView files: body_<name>.vtu per body (beam solids, PD particles; modal: a point array "
+                         "mode_<k> per mode) and bodies.pvd", s,
                          [](const ParamSet& p, BuildContext&) { return std::make_shared<VtuOutput>(static_cast<int>(p.integer("axial_cells"))); });
   }
   {
     Schema s;
-    reg.add_type<Output>(Kind::output, "axis_csv", "line_<body>.csv: y, u_x, u_y, u_z at the section centroid along each beam",
+    reg.add_type<Output>(Kind::output, "axis_csv",
+                         "line_<body>.csv: y, u_x, u_y, u_z at the section centroid along each beam (modal: "
+                         "line_<body>_mode_<k>.csv per mode)",
                          s, [](const ParamSet&, BuildContext&) { return std::make_shared<AxisCsvOutput>(); });
   }
   {
@@ -432,6 +497,9 @@ void register_outputs(Registry& reg) {
     s.optional("background", ParamType::vec3, std::vector<double>{1, 1, 1}, "background colour (RGB in [0, 1])").in_range(0.0, 1.0);
     s.add("title", ParamType::string, "title text (default: scene name and title; the view and scale are appended)");
     s.add("file", ParamType::string, "PNG file name in the result folder (default from view and field)");
+    s.optional("mode", ParamType::integer, 0L,
+               "0: the static solution; k >= 1: mode shape k of a modal run (largest displacement 1)")
+        .in_range(0.0, std::nullopt);
     axial(s);
     reg.add_type<Output>(Kind::output, "figure", "PNG figure drawn offscreen with VTK (deformed shape, section plane, line plot)", s,
                          [](const ParamSet& p, BuildContext&) { return std::make_shared<FigureOutput>(p); });
@@ -442,21 +510,11 @@ std::vector<std::filesystem::path> render_results(const Kernel& kernel, const st
                                                   const std::filesystem::path& out_dir) {
   std::vector<std::filesystem::path> written;
   std::filesystem::create_directories(out_dir);
-  const TypeInfo* info = kernel.registry().find(Kind::output, "figure");
   BuildContext ctx;
-  auto make = [&](const ParamSet& p) { return std::dynamic_pointer_cast<FigureOutput>(info->factory(p, ctx)); };
-  auto defaults = [&](const std::string& view, const std::string& field) {
-    ParamSet p;
-    p.type = "figure";
-    p.values["view"] = view;
-    p.values["field"] = field;
-    // Fill the schema defaults like the scene validator would.
-    for (const auto& spec : info->schema.params)
-      if (!p.values.count(spec.name) && !std::holds_alternative<std::monostate>(spec.default_value))
-        p.values[spec.name] = spec.default_value;
-    return p;
-  };
+  const ObjectFactory factory(kernel.registry(), ctx);
+  auto make = [&](const ParamSet& p) { return factory.make<FigureOutput>(Kind::output, p); };
   for (const auto& dir : dirs) {
+    const Results results = read_results(dir / "results.json");
     std::vector<std::shared_ptr<FigureOutput>> figures;
     const auto resolved = dir / "scene.resolved.yaml";
     if (std::filesystem::exists(resolved)) {
@@ -468,7 +526,12 @@ std::vector<std::filesystem::path> render_results(const Kernel& kernel, const st
         // The scene may name files that moved; the figures then fall back to the default view.
       }
     }
-    if (figures.empty()) figures.push_back(make(defaults("deformed", "displacement_magnitude")));
+    if (figures.empty()) {
+      // The default view, validated like a scene entry: the deformed shape, or a modal run's first mode.
+      const std::string entry = results.modal ? "{type: figure, mode: 1}" : "{type: figure}";
+      const Scene s = parse_scene("outputs: [" + entry + "]", "default figure", {}, kernel.registry());
+      figures.push_back(make(s.outputs.front()));
+    }
     const auto target = dirs.size() == 1 ? out_dir : out_dir / dir.filename();
     std::filesystem::create_directories(target);
     for (const auto& f : figures) written.push_back(f->redraw(dir, target));
@@ -479,14 +542,16 @@ std::vector<std::filesystem::path> render_results(const Kernel& kernel, const st
     plot.x_label = "y (length)";
     plot.y_label = "u_z (length)";
     for (const auto& dir : dirs) {
-      const auto results = FigureOutput::read_results(dir);
-      for (const auto& f : results.value("files", std::vector<std::string>{}))
-        if (f.rfind("line_", 0) == 0 && std::filesystem::path(f).extension() == ".csv") {
-          AxisLine l = read_line_csv(dir / f, std::filesystem::path(f).stem().string().substr(5));
-          std::string label = results.value("title", std::string());
-          if (label.empty()) label = dir.filename().string();
-          plot.series.push_back({label + " (" + l.body + ")", l.y, l.uz});
-        }
+      const Results results = read_results(dir / "results.json");
+      for (const auto& f : results.files) {
+        const std::string stem = std::filesystem::path(f).stem().string();
+        if (f.rfind("line_", 0) != 0 || std::filesystem::path(f).extension() != ".csv" ||
+            stem.find("_mode_") != std::string::npos)
+          continue;
+        AxisLine l = read_line_csv(dir / f, stem.substr(5));
+        const std::string label = results.title.empty() ? dir.filename().string() : results.title;
+        plot.series.push_back({label + " (" + l.body + ")", l.y, l.uz});
+      }
     }
     if (plot.series.empty()) throw InputError("no line_*.csv files in the result folders (add {type: axis_csv} to the scenes' outputs)");
     FigureStyle style;
@@ -497,4 +562,4 @@ std::vector<std::filesystem::path> render_results(const Kernel& kernel, const st
   return written;
 }
 
-}  // namespace peribeam
+}  // namespace peribeam::outputs

@@ -1,5 +1,5 @@
 // The offscreen renderer. With tools/vtu_writer.cpp, the only files that include VTK headers.
-#include "tools/figures.hpp"
+#include "render/figures.hpp"
 
 #include <vtkActor.h>
 #include <vtkAxis.h>
@@ -45,7 +45,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
-#include "tools/offscreen_display.hpp"
+#include "render/offscreen_display.hpp"
 
 namespace peribeam {
 namespace {

@@ -1,4 +1,4 @@
-#include "tools/offscreen_display.hpp"
+#include "render/offscreen_display.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

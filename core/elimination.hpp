@@ -1,0 +1,60 @@
+#pragma once
+/// Multi-point constraints in equation numbers and their elimination: u_S = W u_R + c, so that a
+/// symmetric operator A over the free equations becomes Tᵀ A T over the retained unknowns R.
+#include <utility>
+#include <vector>
+
+#include "core/dof_map.hpp"
+#include "core/model.hpp"
+#include "core/types.hpp"
+
+namespace peribeam {
+
+/// One constraint row over equation numbers: u[slave] = Σ w · u[master] + g (fixed masters folded
+/// into g with their prescribed values).
+struct ConstraintRow {
+  long slave;
+  std::vector<std::pair<long, double>> masters;
+  double g = 0;
+};
+
+/// The rows of `mpcs` in equation numbers. Throws InputError for a slave that a constraint fixes,
+/// a dof that two rows constrain, and a slave used as another row's master (chained constraints).
+std::vector<ConstraintRow> constraint_rows(const DofMap& dofs, const std::vector<MultiPointConstraint>& mpcs);
+
+/// The elimination of the slaves of constraint rows from n free equations: R = the other
+/// equations in their order, S = the slaves in row order, u_S = W u_R + c, T = [I; W].
+class Elimination {
+ public:
+  /// rows: non-empty, validated by constraint_rows; n: number of free equations.
+  Elimination(std::size_t n, const std::vector<ConstraintRow>& rows);
+
+  /// A reduced symmetric operator, and the blocks of the original that the right-hand side needs.
+  struct Reduced {
+    SparseMatrix upper;      ///< Tᵀ A T = A_RR + Wᵀ A_SR + A_RS W + Wᵀ A_SS W, upper triangle (|R| × |R|)
+    SparseMatrix a_sr, a_ss; ///< A_SR (|S| × |R|) and A_SS, kept only when asked for
+  };
+  /// Reduces A given as its upper triangle over the n equations.
+  Reduced reduce(const SparseMatrix& upper, bool keep_blocks) const;
+  /// f_red = f_R − A_SRᵀ c + Wᵀ (f_S − A_SS c), with the blocks of the stiffness kept by reduce().
+  Eigen::VectorXd reduce_rhs(const Eigen::VectorXd& f, const Reduced& k) const;
+  /// u over the n equations from the retained unknowns: u_R = ur, u_S = W ur + c (c = 0 when
+  /// homogeneous: mode shapes).
+  Eigen::VectorXd expand(const Eigen::VectorXd& ur, bool homogeneous = false) const;
+  /// Number of retained unknowns |R|.
+  std::size_t reduced_size() const { return static_cast<std::size_t>(nr_); }
+  /// Equation number of each retained unknown.
+  const std::vector<long>& retained_equations() const { return retained_; }
+
+ private:
+  std::size_t n_;
+  long nr_ = 0;
+  std::vector<long> red_;       ///< equation -> retained index, or −1 for a slave
+  std::vector<long> slaves_;    ///< slave equation of each row
+  std::vector<long> retained_;  ///< retained index -> equation
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, SparseIndex> perm_;  ///< to [R; S]
+  SparseMatrix w_, wt_;
+  Eigen::VectorXd c_;
+};
+
+}  // namespace peribeam

@@ -1,0 +1,18 @@
+#pragma once
+/// An output: files written from a finished run (figures, .vtu, CSV), made by an output plugin.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/registry.hpp"
+#include "core/run_result.hpp"
+
+namespace peribeam {
+
+class Output : public SceneObject {
+ public:
+  /// Writes into `dir` (each file atomically); returns the file names written, relative to dir.
+  virtual std::vector<std::string> write(const RunResult& run, const std::filesystem::path& dir) const = 0;
+};
+
+}  // namespace peribeam

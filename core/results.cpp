@@ -1,0 +1,291 @@
+#include "core/results.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace peribeam {
+
+namespace {
+
+using nlohmann::json;
+
+/// j[key] into v when present (older files lack newer fields).
+template <class T>
+void read(const json& j, const char* key, T& v) {
+  if (auto it = j.find(key); it != j.end() && !it->is_null()) it->get_to(v);
+}
+
+/// An object's keys other than `known`, for plugin facts merged into it.
+json facts_of(const json& j, std::initializer_list<const char*> known) {
+  json out = json::object();
+  for (const auto& [k, v] : j.items())
+    if (std::none_of(known.begin(), known.end(), [&](const char* n) { return k == n; })) out[k] = v;
+  return out;
+}
+
+json body_json(const BodyResult& b) {
+  json j = b.facts;
+  j["type"] = b.type;
+  j["discretization"] = b.discretization;
+  j["dofs"] = b.dofs;
+  j["nodes"] = b.nodes;
+  j["elements"] = b.elements;
+  return j;
+}
+
+BodyResult body_of(const json& j) {
+  BodyResult b;
+  read(j, "type", b.type);
+  read(j, "discretization", b.discretization);
+  read(j, "dofs", b.dofs);
+  read(j, "nodes", b.nodes);
+  read(j, "elements", b.elements);
+  b.facts = facts_of(j, {"type", "discretization", "dofs", "nodes", "elements"});
+  // Files written before `discretization` existed: particle bodies report a particle count.
+  if (b.discretization.empty()) b.discretization = b.facts.contains("particles") ? "particles" : "elements";
+  return b;
+}
+
+json solver_json(const SolverResult& s) {
+  return {{"name", s.name},
+          {"constraint_method", s.constraint_method},
+          {"unknowns", s.unknowns},
+          {"matrix_nnz", s.matrix_nnz},
+          {"residual", s.residual},
+          {"backward_error", s.backward_error},
+          {"tolerance", s.tolerance},
+          {"tolerance_kind", s.tolerance_kind},
+          {"factor_nnz", s.factor_nnz},
+          {"factor_mib", s.factor_mib},
+          {"factor_seconds", s.factor_seconds},
+          {"analyze_seconds", s.analyze_seconds},
+          {"factor_flops", s.factor_flops},
+          {"solve_seconds", s.solve_seconds},
+          {"iterations", s.iterations},
+          {"rcond", s.rcond},
+          {"constraint_violation", s.constraint_violation}};
+}
+
+SolverResult solver_of(const json& j) {
+  SolverResult s;
+  read(j, "name", s.name);
+  read(j, "constraint_method", s.constraint_method);
+  read(j, "unknowns", s.unknowns);
+  read(j, "matrix_nnz", s.matrix_nnz);
+  read(j, "residual", s.residual);
+  read(j, "backward_error", s.backward_error);
+  read(j, "tolerance", s.tolerance);
+  read(j, "tolerance_kind", s.tolerance_kind);
+  read(j, "factor_nnz", s.factor_nnz);
+  read(j, "factor_mib", s.factor_mib);
+  read(j, "factor_seconds", s.factor_seconds);
+  read(j, "analyze_seconds", s.analyze_seconds);
+  read(j, "factor_flops", s.factor_flops);
+  read(j, "solve_seconds", s.solve_seconds);
+  read(j, "iterations", s.iterations);
+  read(j, "rcond", s.rcond);
+  read(j, "constraint_violation", s.constraint_violation);
+  return s;
+}
+
+json operator_json(const OperatorResult& o) { return {{"seconds", o.seconds}, {"matrix_nnz", o.matrix_nnz}}; }
+
+std::optional<OperatorResult> operator_of(const json& j, const char* key) {
+  auto it = j.find(key);
+  if (it == j.end()) return std::nullopt;
+  OperatorResult o;
+  read(*it, "seconds", o.seconds);
+  read(*it, "matrix_nnz", o.matrix_nnz);
+  return o;
+}
+
+json probe_json(const ProbeResult& p) {
+  json j = {{"point", p.point}, {"body", p.body}, {"displacement", p.displacement}};
+  if (p.strain) j["strain"] = *p.strain;
+  if (p.stress) j["stress"] = *p.stress;
+  return j;
+}
+
+ProbeResult probe_of(const json& j) {
+  ProbeResult p;
+  read(j, "point", p.point);
+  read(j, "body", p.body);
+  read(j, "displacement", p.displacement);
+  if (j.contains("strain")) p.strain = j["strain"].get<std::array<double, 6>>();
+  if (j.contains("stress")) p.stress = j["stress"].get<std::array<double, 6>>();
+  return p;
+}
+
+json modal_json(const ModalResult& m) {
+  json modes = json::array();
+  for (const auto& md : m.modes)
+    modes.push_back({{"mode", md.mode},
+                     {"frequency_hz", md.frequency_hz},
+                     {"eigenvalue", md.eigenvalue},
+                     {"residual", md.residual},
+                     {"participation", md.participation},
+                     {"effective_mass", md.effective_mass},
+                     {"effective_mass_fraction", md.effective_mass_fraction},
+                     {"probes", md.probes}});
+  return {{"modes_requested", m.modes_requested},
+          {"shift", m.shift},
+          {"total_mass", m.total_mass},
+          {"movable_mass", m.movable_mass},
+          {"cumulative_effective_mass_fraction", m.cumulative_effective_mass_fraction},
+          {"lanczos", {{"subspace", m.lanczos_subspace},
+                       {"restarts", m.lanczos_restarts},
+                       {"operations", m.lanczos_operations},
+                       {"tolerance", m.lanczos_tolerance}}},
+          {"modes", modes}};
+}
+
+ModalResult modal_of(const json& j) {
+  ModalResult m;
+  read(j, "modes_requested", m.modes_requested);
+  read(j, "shift", m.shift);
+  read(j, "total_mass", m.total_mass);
+  read(j, "movable_mass", m.movable_mass);
+  read(j, "cumulative_effective_mass_fraction", m.cumulative_effective_mass_fraction);
+  if (auto it = j.find("lanczos"); it != j.end()) {
+    read(*it, "subspace", m.lanczos_subspace);
+    read(*it, "restarts", m.lanczos_restarts);
+    read(*it, "operations", m.lanczos_operations);
+    read(*it, "tolerance", m.lanczos_tolerance);
+  }
+  for (const auto& mj : j.value("modes", json::array())) {
+    ModeResult md;
+    read(mj, "mode", md.mode);
+    read(mj, "frequency_hz", md.frequency_hz);
+    read(mj, "eigenvalue", md.eigenvalue);
+    read(mj, "residual", md.residual);
+    read(mj, "participation", md.participation);
+    read(mj, "effective_mass", md.effective_mass);
+    read(mj, "effective_mass_fraction", md.effective_mass_fraction);
+    read(mj, "probes", md.probes);
+    m.modes.push_back(std::move(md));
+  }
+  return m;
+}
+
+}  // namespace
+
+double Results::stage_seconds(const std::string& name) const {
+  for (const auto& [n, s] : stages_seconds)
+    if (n == name) return s;
+  return 0;
+}
+
+void to_json(json& j, const Results& r) {
+  j = json::object();
+  j["schema_version"] = r.schema_version;
+  j["peribeam_version"] = r.peribeam_version;
+  if (!r.git_commit.empty()) j["git_commit"] = r.git_commit;
+  j["status"] = r.status;
+  j["scene"] = r.scene;
+  j["title"] = r.title;
+  j["overrides"] = r.overrides;
+  j["analysis"] = {{"type", r.analysis}};
+  j["bodies"] = json::object();
+  for (const auto& [name, b] : r.bodies) j["bodies"][name] = body_json(b);
+  j["dofs"] = {{"total", r.dofs.total},
+               {"fixed", r.dofs.fixed},
+               {"free", r.dofs.free},
+               {"multipliers", r.dofs.multipliers},
+               {"unknowns_solved", r.dofs.unknowns_solved}};
+  for (const auto& [name, n] : r.dofs.per_body) j["dofs"]["per_body"][name] = n;
+  j["solver"] = solver_json(r.solver);
+  j["assembly"] = {{"elements", r.assembly.elements},
+                   {"pattern_seconds", r.assembly.pattern_seconds},
+                   {"fill_seconds", r.assembly.fill_seconds},
+                   {"matrix_nnz", r.assembly.matrix_nnz}};
+  if (r.assembly.preconditioner_operator)
+    j["assembly"]["preconditioner_operator"] = operator_json(*r.assembly.preconditioner_operator);
+  if (r.assembly.mass_operator) j["assembly"]["mass_operator"] = operator_json(*r.assembly.mass_operator);
+  j["loads"] = {{"count", r.loads.count}, {"applied_force", r.loads.applied_force}};
+  j["probes"] = json::object();
+  for (const auto& [name, p] : r.probes) j["probes"][name] = probe_json(p);
+  j["couplings"] = json::array();
+  for (const auto& c : r.couplings) {
+    json cj = c.facts;
+    cj["type"] = c.type;
+    cj["constraints"] = c.constraints;
+    j["couplings"].push_back(cj);
+  }
+  if (r.modal) j["modal"] = modal_json(*r.modal);
+  j["files"] = r.files;
+  j["warnings"] = r.warnings;
+  j["stages_seconds"] = json::object();
+  for (const auto& [name, s] : r.stages_seconds) j["stages_seconds"][name] = s;
+  j["memory"] = {{"peak_rss_mib", r.peak_rss_mib}};
+}
+
+void from_json(const json& j, Results& r) {
+  r = Results();
+  r.schema_version = j.value("schema_version", 1);
+  read(j, "peribeam_version", r.peribeam_version);
+  read(j, "git_commit", r.git_commit);
+  read(j, "status", r.status);
+  read(j, "scene", r.scene);
+  read(j, "title", r.title);
+  read(j, "overrides", r.overrides);
+  r.analysis = j.contains("analysis") ? j["analysis"].value("type", std::string()) : "linear_static";
+  for (const auto& [name, b] : j.value("bodies", json::object()).items()) r.bodies[name] = body_of(b);
+  if (auto d = j.find("dofs"); d != j.end()) {
+    read(*d, "total", r.dofs.total);
+    read(*d, "fixed", r.dofs.fixed);
+    read(*d, "free", r.dofs.free);
+    read(*d, "multipliers", r.dofs.multipliers);
+    read(*d, "unknowns_solved", r.dofs.unknowns_solved);
+    read(*d, "per_body", r.dofs.per_body);
+  }
+  if (j.contains("solver")) r.solver = solver_of(j["solver"]);
+  if (auto a = j.find("assembly"); a != j.end()) {
+    read(*a, "elements", r.assembly.elements);
+    read(*a, "matrix_nnz", r.assembly.matrix_nnz);
+    read(*a, "pattern_seconds", r.assembly.pattern_seconds);
+    read(*a, "fill_seconds", r.assembly.fill_seconds);
+    r.assembly.preconditioner_operator = operator_of(*a, "preconditioner_operator");
+    r.assembly.mass_operator = operator_of(*a, "mass_operator");
+  }
+  if (auto l = j.find("loads"); l != j.end()) {
+    read(*l, "count", r.loads.count);
+    read(*l, "applied_force", r.loads.applied_force);
+  }
+  for (const auto& [name, p] : j.value("probes", json::object()).items()) r.probes[name] = probe_of(p);
+  for (const auto& cj : j.value("couplings", json::array())) {
+    CouplingResult c;
+    read(cj, "type", c.type);
+    read(cj, "constraints", c.constraints);
+    c.facts = facts_of(cj, {"type", "constraints"});
+    r.couplings.push_back(std::move(c));
+  }
+  if (j.contains("modal")) r.modal = modal_of(j["modal"]);
+  read(j, "files", r.files);
+  read(j, "warnings", r.warnings);
+  // nlohmann orders object keys alphabetically; stages keep pipeline order where it is known.
+  static const char* kOrder[] = {"parse", "geometry", "build", "constrain", "assemble", "solve", "post", "output"};
+  const json stages = j.value("stages_seconds", json::object());
+  for (const char* s : kOrder)
+    if (stages.contains(s)) r.stages_seconds.emplace_back(s, stages[s].get<double>());
+  for (const auto& [name, s] : stages.items())
+    if (name != "total" && std::none_of(std::begin(kOrder), std::end(kOrder), [&](const char* k) { return name == k; }))
+      r.stages_seconds.emplace_back(name, s.get<double>());
+  if (stages.contains("total")) r.stages_seconds.emplace_back("total", stages["total"].get<double>());
+  if (auto m = j.find("memory"); m != j.end()) read(*m, "peak_rss_mib", r.peak_rss_mib);
+}
+
+Results read_results(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(file.parent_path().string() + ": no " + file.filename().string() +
+                     " (not a result folder of peribeam run)");
+  try {
+    return nlohmann::json::parse(in).get<Results>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string() + ": " + e.what());
+  }
+}
+
+}  // namespace peribeam

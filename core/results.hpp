@@ -1,0 +1,132 @@
+#pragma once
+/// The content of results.json as one typed struct: core writes it, the command line's table, bench
+/// and render read it back. Field by field in docs/results.md.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace peribeam {
+
+/// Version of the results.json layout; raised when a field changes meaning or goes away.
+inline constexpr int kResultsSchemaVersion = 2;
+
+/// Per body: counts and what the body's plugin reports (Body::describe).
+struct BodyResult {
+  std::string type;            ///< registered type ("cuf_beam", "osb_pd", ...)
+  std::string discretization;  ///< "particles" (a ParticleSet) or "elements"
+  std::size_t dofs = 0, nodes = 0, elements = 0;
+  nlohmann::json facts = nlohmann::json::object();  ///< plugin facts, merged into the body's object
+};
+
+/// DOF counts of the run.
+struct DofCounts {
+  std::size_t total = 0, fixed = 0, free = 0;
+  std::size_t multipliers = 0;      ///< multi-point constraint rows (one per Lagrange multiplier)
+  std::size_t unknowns_solved = 0;  ///< size of the system handed to the solver
+  std::map<std::string, std::size_t> per_body;
+};
+
+/// How the (last) linear solve went: SolveStats plus how constraints were enforced.
+struct SolverResult {
+  std::string name, constraint_method, tolerance_kind;
+  std::size_t unknowns = 0, matrix_nnz = 0;
+  double residual = 0, backward_error = 0, tolerance = 0;
+  double factor_nnz = 0, factor_mib = 0, factor_seconds = 0, analyze_seconds = 0, factor_flops = 0;
+  double solve_seconds = 0, rcond = 0, constraint_violation = 0;
+  long iterations = 0;
+};
+
+/// An operator assembled besides the stiffness (the preconditioner's P, the mass matrix M).
+struct OperatorResult {
+  double seconds = 0;
+  std::size_t matrix_nnz = 0;
+};
+
+/// Assembly of the stiffness (and of other operators an analysis or solver asked for).
+struct AssemblyResult {
+  std::size_t elements = 0, matrix_nnz = 0;
+  double pattern_seconds = 0, fill_seconds = 0;
+  std::optional<OperatorResult> preconditioner_operator, mass_operator;
+};
+
+/// The loads of the scene.
+struct LoadsResult {
+  std::size_t count = 0;
+  std::array<double, 3> applied_force{};  ///< resultant [Fx, Fy, Fz]
+};
+
+/// A probe's values (linear static).
+struct ProbeResult {
+  std::array<double, 3> point{}, displacement{};
+  std::string body;
+  std::optional<std::array<double, 6>> strain, stress;  ///< Voigt, engineering shear strain
+};
+
+/// Per coupling: its type, rows and what its plugin reports (Coupling::describe).
+struct CouplingResult {
+  std::string type;
+  std::size_t constraints = 0;
+  nlohmann::json facts = nlohmann::json::object();
+};
+
+/// One natural mode of K φ = ω² M φ.
+struct ModeResult {
+  int mode = 0;                 ///< 1-based, by increasing frequency
+  double frequency_hz = 0;      ///< f = ω / (2π) (1/time; Hz with seconds)
+  double eigenvalue = 0;        ///< ω² (1/time²)
+  double residual = 0;          ///< ‖K φ − ω² M φ‖ / ‖K φ‖ on the solved (reduced) system
+  std::array<double, 3> participation{};            ///< Γ_d = φᵀ M r_d / (φᵀ M φ), r_d unit translation along d
+  std::array<double, 3> effective_mass{};           ///< (φᵀ M r_d)² / (φᵀ M φ) (mass)
+  std::array<double, 3> effective_mass_fraction{};  ///< effective mass / movable mass along d
+  std::map<std::string, std::array<double, 3>> probes;  ///< the shape at each probe (largest component 1)
+};
+
+/// A modal analysis' result.
+struct ModalResult {
+  int modes_requested = 0;
+  double shift = 0;                           ///< σ of the shift-invert transform (ω², 1/time²)
+  double total_mass = 0;                      ///< rᵀ M r of a unit translation over every dof (mass)
+  std::array<double, 3> movable_mass{};       ///< the same over the free dofs, per direction
+  std::array<double, 3> cumulative_effective_mass_fraction{};  ///< Σ over the modes found
+  long lanczos_subspace = 0, lanczos_restarts = 0, lanczos_operations = 0;
+  double lanczos_tolerance = 0;
+  std::vector<ModeResult> modes;
+};
+
+/// Everything results.json holds.
+struct Results {
+  int schema_version = kResultsSchemaVersion;
+  std::string peribeam_version, git_commit;  ///< git_commit empty when unknown
+  std::string status = "ok";
+  std::string scene, title;
+  std::vector<std::string> overrides;  ///< "PATH=VALUE" in order
+  std::string analysis;                ///< the analysis type that ran
+  std::map<std::string, BodyResult> bodies;
+  DofCounts dofs;
+  SolverResult solver;
+  AssemblyResult assembly;
+  LoadsResult loads;
+  std::map<std::string, ProbeResult> probes;
+  std::vector<CouplingResult> couplings;
+  std::optional<ModalResult> modal;
+  std::vector<std::string> files, warnings;
+  std::vector<std::pair<std::string, double>> stages_seconds;  ///< per stage in run order, then "total"
+  double peak_rss_mib = 0;
+
+  /// Seconds of a stage in stages_seconds (0 when absent).
+  double stage_seconds(const std::string& name) const;
+};
+
+void to_json(nlohmann::json& j, const Results& r);
+/// Reads results.json content; fields a file lacks (older layouts) keep their defaults.
+void from_json(const nlohmann::json& j, Results& r);
+/// Reads a results.json file; InputError naming the file when it is missing or malformed.
+Results read_results(const std::filesystem::path& file);
+
+}  // namespace peribeam

@@ -1,0 +1,2 @@
+add_library(peribeam_linear_static STATIC linear_static.cpp)
+target_link_libraries(peribeam_linear_static PUBLIC peribeam_core)

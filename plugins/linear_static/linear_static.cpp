@@ -1,0 +1,32 @@
+#include "plugins/linear_static/linear_static.hpp"
+
+#include "core/analysis.hpp"
+#include "core/run.hpp"
+
+namespace peribeam::linear_static {
+
+namespace {
+
+/// K u = f under the constraints and couplings, with the scene's solver.
+class LinearStatic : public Analysis {
+ public:
+  void run(Run& run) const override {
+    run.build();
+    run.constrain();
+    run.assemble(run.preconditioner_applies(), false);
+    run.solve();
+    run.post();
+    run.write();
+  }
+};
+
+}  // namespace
+
+void register_plugin(Registry& reg) {
+  reg.add_type<Analysis>(Kind::analysis, "linear_static",
+                         "linear static analysis: K u = f under the constraints and couplings (the default)", Schema{},
+                         [](const ParamSet&, BuildContext&) { return std::make_shared<LinearStatic>(); });
+  reg.set_default(Kind::analysis, "linear_static");
+}
+
+}  // namespace peribeam::linear_static

@@ -1,0 +1,2 @@
+add_library(peribeam_outputs STATIC outputs.cpp)
+target_link_libraries(peribeam_outputs PUBLIC peribeam_core peribeam_render)
