@@ -5,7 +5,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build demo run test bench clean seed-table asan fuzz benchmarks
+.PHONY: all deps configure build peribeam demo run test bench clean seed-table asan fuzz benchmarks format-check
 
 all: build
 
@@ -18,13 +18,17 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# Only the command line (what demo, run and the seed table need), not the test suites.
+peribeam: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target peribeam
+
 demo: seed-table
 	@echo "figures and ParaView files:"; for s in ibeam_l9 ibeam_l9_pd ibeam_te1_pd; do ls $(SEED_OUT)/$$s/*.png $(SEED_OUT)/$$s/bodies.pvd 2>/dev/null; done
 
 # One scene: make run SCENE=share/scenes/ibeam_l9.yaml [OUT=results/x]
 SCENE ?= share/scenes/ibeam_l9.yaml
 OUT ?= results/$(basename $(notdir $(SCENE)))
-run: build
+run: peribeam
 	$(BUILD)/tools/peribeam run $(SCENE) -o $(OUT)
 
 test: build
@@ -44,7 +48,7 @@ clean:
 # The seed's table (DESIGN.md §8): FE-only TE-1 and L9, coupled TE1-PD and L9-PD, as Markdown and
 # CSV with the seed paper's values beside ours. The coupled runs take ~2 min and ~8 GB each.
 SEED_OUT ?= results/seed
-seed-table: build
+seed-table: peribeam
 	@for s in ibeam_te1 ibeam_l9 ibeam_te1_pd ibeam_l9_pd; do \
 	  $(BUILD)/tools/peribeam run share/scenes/$$s.yaml -o $(SEED_OUT)/$$s || exit $$?; done
 	$(BUILD)/tools/peribeam table $(SEED_OUT)/ibeam_te1 $(SEED_OUT)/ibeam_l9 $(SEED_OUT)/ibeam_te1_pd $(SEED_OUT)/ibeam_l9_pd \
@@ -59,7 +63,7 @@ seed-table: build
 BENCH_OUT ?= results/bench
 BENCH_FLAGS ?= --slow
 BENCH_LADDERS ?= square_cantilever ibeam pd_cantilever pd_block
-benchmarks: build
+benchmarks: peribeam
 	@for l in $(BENCH_LADDERS); do \
 	  nice -n 19 $(BUILD)/tools/peribeam bench share/bench/$$l.yaml -o $(BENCH_OUT)/$$l $(BENCH_FLAGS) || exit $$?; done
 	python3 tools/scripts/bench_doc.py docs/benchmarks.md $(BENCH_OUT) $(BENCH_LADDERS)

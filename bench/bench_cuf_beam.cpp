@@ -38,10 +38,9 @@ int main(int argc, char** argv) {
       o.out_dir = out;
       o.verbosity = 0;
       auto res = kernel.run(scene, o, parse).results;
-      for (auto& [k, v] : res["stages_seconds"].items()) t[k].push_back(v.get<double>());
-      t["per_element"].push_back(res["assembly"]["fill_seconds"].get<double>() /
-                                 std::max<double>(1, res["assembly"]["elements"].get<double>()));
-      dofs = res["dofs"]["total"].get<long>();
+      for (const auto& [k, v] : res.stages_seconds) t[k].push_back(v);
+      t["per_element"].push_back(res.assembly.fill_seconds / std::max<double>(1, double(res.assembly.elements)));
+      dofs = static_cast<long>(res.dofs.total);
     }
     auto med = [&](const char* k) {
       auto v = t[k];
@@ -50,7 +49,7 @@ int main(int argc, char** argv) {
     };
     std::printf("%-16s %7ld %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %11.2f\n",
                 std::filesystem::path(file).stem().c_str(), dofs, med("total"), med("parse"), med("geometry"),
-                med("build"), med("assemble"), med("solve"), med("output"), 1e6 * med("per_element"));
+                med("build"), med("constrain") + med("assemble"), med("solve"), med("output"), 1e6 * med("per_element"));
   }
   std::filesystem::remove_all(out);
   return 0;

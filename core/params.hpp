@@ -65,6 +65,12 @@ struct ParamSpec {
     min = lo; max = hi; min_exclusive = lo_excl; max_exclusive = hi_excl; return *this;
   }
   ParamSpec& positive() { return in_range(0.0, std::nullopt, true); }
+  /// No default: the scene must give the value.
+  ParamSpec& require() {
+    required = true;
+    default_value = std::monostate{};
+    return *this;
+  }
   ParamSpec& items(std::size_t lo, std::size_t hi) { min_items = lo; max_items = hi; return *this; }
 };
 

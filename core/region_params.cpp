@@ -4,38 +4,26 @@
 
 namespace peribeam {
 
-namespace {
-const char* kAxes[] = {"x", "y", "z"};
-}
-
 std::shared_ptr<Schema> region_schema(const std::string& what) {
-  auto s = std::make_shared<Schema>();
-  for (const char* axis : kAxes)
-    s->add(axis, ParamType::interval,
-           std::string("coordinate ") + axis + " of the selected " + what + ": a value or [min, max]; absent = any")
-        .with_unit("length");
+  auto s = std::make_shared<Schema>(what == "particles" ? schema_of<RegionOptions<Selected::particles>>()
+                                                        : schema_of<RegionOptions<Selected::nodes>>());
   return s;
 }
 
-Region region_from(const ParamSet& at) {
-  Region r;
-  for (int a = 0; a < 3; ++a)
-    if (at.has(kAxes[a])) {
-      auto iv = at.interval(kAxes[a]);
-      r.bounds[a] = {iv[0], iv[1]};
-    }
-  return r;
-}
+Region region_from(const ParamSet& at) { return read_options<RegionOptions<Selected::nodes>>(at).region(); }
 
-std::string region_text(const ParamSet& at) {
+std::string region_text(const std::optional<Interval>& x, const std::optional<Interval>& y,
+                        const std::optional<Interval>& z) {
   std::ostringstream o;
   bool any = false;
-  for (const char* a : kAxes)
-    if (at.has(a)) {
-      auto iv = at.interval(a);
-      o << (any ? ", " : "") << a << " = ";
-      if (iv[0] == iv[1]) o << iv[0];
-      else o << "[" << iv[0] << ", " << iv[1] << "]";
+  const char* names[] = {"x", "y", "z"};
+  const std::optional<Interval>* axes[] = {&x, &y, &z};
+  for (int a = 0; a < 3; ++a)
+    if (*axes[a]) {
+      const Interval& iv = **axes[a];
+      o << (any ? ", " : "") << names[a] << " = ";
+      if (iv.lo == iv.hi) o << iv.lo;
+      else o << "[" << iv.lo << ", " << iv.hi << "]";
       any = true;
     }
   return any ? o.str() : "everywhere";

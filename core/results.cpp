@@ -154,7 +154,8 @@ ModalResult modal_of(const json& j) {
     read(*it, "operations", m.lanczos_operations);
     read(*it, "tolerance", m.lanczos_tolerance);
   }
-  for (const auto& mj : j.value("modes", json::array())) {
+  const json modes = j.value("modes", json::array());
+  for (const auto& mj : modes) {
     ModeResult md;
     read(mj, "mode", md.mode);
     read(mj, "frequency_hz", md.frequency_hz);
@@ -231,7 +232,10 @@ void from_json(const json& j, Results& r) {
   read(j, "title", r.title);
   read(j, "overrides", r.overrides);
   r.analysis = j.contains("analysis") ? j["analysis"].value("type", std::string()) : "linear_static";
-  for (const auto& [name, b] : j.value("bodies", json::object()).items()) r.bodies[name] = body_of(b);
+  // (Named copies: a range-for over a temporary's items() would dangle.)
+  const json bodies = j.value("bodies", json::object()), probes = j.value("probes", json::object());
+  const json couplings = j.value("couplings", json::array());
+  for (const auto& [name, b] : bodies.items()) r.bodies[name] = body_of(b);
   if (auto d = j.find("dofs"); d != j.end()) {
     read(*d, "total", r.dofs.total);
     read(*d, "fixed", r.dofs.fixed);
@@ -253,8 +257,8 @@ void from_json(const json& j, Results& r) {
     read(*l, "count", r.loads.count);
     read(*l, "applied_force", r.loads.applied_force);
   }
-  for (const auto& [name, p] : j.value("probes", json::object()).items()) r.probes[name] = probe_of(p);
-  for (const auto& cj : j.value("couplings", json::array())) {
+  for (const auto& [name, p] : probes.items()) r.probes[name] = probe_of(p);
+  for (const auto& cj : couplings) {
     CouplingResult c;
     read(cj, "type", c.type);
     read(cj, "constraints", c.constraints);

@@ -81,8 +81,8 @@ struct ModeResult {
   double frequency_hz = 0;      ///< f = ω / (2π) (1/time; Hz with seconds)
   double eigenvalue = 0;        ///< ω² (1/time²)
   double residual = 0;          ///< ‖K φ − ω² M φ‖ / ‖K φ‖ on the solved (reduced) system
-  std::array<double, 3> participation{};            ///< Γ_d = φᵀ M r_d / (φᵀ M φ), r_d unit translation along d
-  std::array<double, 3> effective_mass{};           ///< (φᵀ M r_d)² / (φᵀ M φ) (mass)
+  std::array<double, 3> participation{};            ///< Γ_d = φᵀ M r_d for φᵀ M φ = 1, r_d unit translation along d
+  std::array<double, 3> effective_mass{};           ///< Γ_d² = (φᵀ M r_d)² / (φᵀ M φ) (mass)
   std::array<double, 3> effective_mass_fraction{};  ///< effective mass / movable mass along d
   std::map<std::string, std::array<double, 3>> probes;  ///< the shape at each probe (largest component 1)
 };

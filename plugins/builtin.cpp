@@ -4,6 +4,7 @@
 #include "plugins/cuf_beam/cuf_beam.hpp"
 #include "plugins/linear_static/linear_static.hpp"
 #include "plugins/lm_coupler/lm_coupler.hpp"
+#include "plugins/modal/modal.hpp"
 #include "plugins/sections/sections.hpp"
 #include "plugins/spring_chain/spring_chain.hpp"
 #include "plugins/osb_pd/osb_pd.hpp"
@@ -25,6 +26,7 @@ constexpr BuiltinPlugin kBuiltins[] = {
     {"osb_pd", osb_pd::register_plugin},
     {"lm_coupler", lm_coupler::register_plugin},
     {"linear_static", linear_static::register_plugin},
+    {"modal", modal::register_plugin},
     {"outputs", outputs::register_plugin},
 };
 }  // namespace

@@ -69,6 +69,7 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     if (it == slots.end()) it = slots.insert(slots.end(), pm);
     cell_material_[c] = static_cast<int>(it - slots.begin());
   }
+  materials_ = slots;
   for (const Material* mat : slots) {
     Mat6 c = mat->stiffness();
     if (opt_.expansion == ExpansionKind::taylor && opt_.poisson_correction) {
@@ -159,6 +160,7 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
 
   // Section nuclei, computed once: per cell (LE), per active cell set (TE).
   axial_ = axial_integrals(p, le, opt_.integration);
+  axial_mass_ = axial_integrals(p, le, AxialIntegration::full)[0];  // kind 0: N_j N_i
   ExpansionValues v;
   if (opt_.expansion == ExpansionKind::lagrange) {
     const GaussRule g = gauss_legendre(m.order + 2);
@@ -259,6 +261,41 @@ void CufBeam::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
     }
   }
   if (kinematic_only_[elements_[e].beam_element]) ke.setZero();
+}
+
+void CufBeam::check_mass() const {
+  for (const Material* m : materials_)
+    if (!m->density())
+      throw InputError("material '" + m->name() + "' of body '" + name() +
+                       "' has no density (mass/length³, t/mm³ with mm, N, MPa): a mass matrix needs one");
+}
+
+void CufBeam::mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const {
+  const Element& el = elements_[e];
+  const Eigen::Index nb = axial_mass_.rows();
+  const Eigen::Index m = static_cast<Eigen::Index>(el.nodes.size()) / nb;
+  me.setZero(3 * nb * m, 3 * nb * m);
+  if (kinematic_only_[el.beam_element]) return;
+  // ∫ F_s F_τ dA is the section integral of kind (1, 1) (D_1 F = F) that the stiffness uses too.
+  for (const auto& [slot, nucleus] : el.sections) {
+    const double rho = *materials_[static_cast<std::size_t>(slot)]->density();
+    const Eigen::MatrixXd& ff = (*nucleus)[4];
+    for (Eigen::Index j = 0; j < nb; ++j)
+      for (Eigen::Index i = 0; i < nb; ++i)
+        for (Eigen::Index sr = 0; sr < m; ++sr)
+          for (Eigen::Index tau = 0; tau < m; ++tau) {
+            const double v = rho * ff(sr, tau) * axial_mass_(j, i);
+            for (int c = 0; c < 3; ++c) me(3 * (j * m + sr) + c, 3 * (i * m + tau) + c) += v;
+          }
+  }
+}
+
+Eigen::VectorXd CufBeam::rigid_translation(int axis) const {
+  if (opt_.expansion == ExpansionKind::lagrange) return Body::rigid_translation(axis);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dof_count()));
+  for (std::size_t k = 0; k < node_pairs_.size(); ++k)
+    if (node_pairs_[k].second == 0) r[static_cast<Eigen::Index>(3 * k + axis)] = 1;  // term 0: x̂⁰ẑ⁰ = 1
+  return r;
 }
 
 bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) const {

@@ -53,6 +53,15 @@ class CufBeam : public Body {
   /// Nodes that only kinematic_only elements use have no stiffness: each must be fixed or tied.
   void check_support(const std::vector<bool>& held) const override;
   void element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
+  /// Every material slot in use has a density.
+  void check_mass() const override;
+  /// Consistent mass of element e from the same nucleus as the stiffness:
+  /// M[(j,s),(i,τ)] = Σ_slots ρ · ∫_A F_s F_τ dA · ∫_L N_j N_i dy · I₃ (full Gauss rule along the axis,
+  /// whatever the stiffness's axial integration); zero on kinematic_only spans, whose material the
+  /// coupled PD block carries.
+  void mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const override;
+  /// TE: the constant term (F = 1) of every beam node; LE: every section node (a partition of unity).
+  Eigen::VectorXd rigid_translation(int axis) const override;
   bool contains(const Vec3& x, double tol) const override;
   Basis basis_at(const Vec3& x) const override;
   std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;
@@ -107,7 +116,8 @@ class CufBeam : public Body {
 
   std::shared_ptr<const SectionMesh> mesh_;
   BeamOptions opt_;
-  std::vector<Mat6> c_;        ///< material slots: 0 = the body's material, then the parts' own
+  std::vector<const Material*> materials_;  ///< material slots: 0 = the body's material, then the parts' own
+  std::vector<Mat6> c_;        ///< constitutive matrix per material slot
   std::vector<NineBlocks> q_;
   std::vector<int> cell_material_;  ///< material slot of each section cell
   int terms_ = 0;
@@ -118,6 +128,7 @@ class CufBeam : public Body {
   std::vector<Element> elements_;
   std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
   NineMatrices axial_;                               ///< equal-length elements share it
+  Eigen::MatrixXd axial_mass_;                       ///< ∫ N_j N_i dy, full rule
   /// TE: per active cell set, one nucleus per material slot present in it.
   std::map<std::vector<int>, std::vector<std::pair<int, NineMatrices>>> te_section_;
   std::vector<NineMatrices> le_section_;                 ///< LE: per cell

@@ -107,6 +107,8 @@ std::shared_ptr<PdBody> make_body(const ParamSet& p, BuildContext& ctx, bool bon
   PdOptions o;
   o.youngs_modulus = mat.youngs_modulus();
   o.poisson_ratio = mat.poisson_ratio();
+  o.density = mat.density();
+  o.material = mat.name();
   const double dx = p.real("spacing");
   const bool factor_given = p.defaulted.count("horizon_factor") && !p.defaulted.at("horizon_factor");
   if (p.has("horizon") && factor_given) p.fail("horizon_factor", "give either 'horizon' or 'horizon_factor', not both");

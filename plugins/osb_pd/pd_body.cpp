@@ -150,6 +150,16 @@ long PdBody::particle_at(const Vec3& x, double tol) const {
   return best;
 }
 
+void PdBody::check_mass() const {
+  if (!opt_.density)
+    throw InputError("material '" + opt_.material + "' of body '" + name() +
+                     "' has no density (mass/length³, t/mm³ with mm, N, MPa): a mass matrix needs one");
+}
+
+void PdBody::mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const {
+  me = (*opt_.density * grid_.volumes[e]) * Eigen::MatrixXd::Identity(3, 3);
+}
+
 bool PdBody::contains(const Vec3& x, double tol) const { return particle_at(x, tol) >= 0; }
 
 Basis PdBody::basis_at(const Vec3& x) const {

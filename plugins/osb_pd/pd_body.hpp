@@ -1,6 +1,7 @@
 #pragma once
 /// The peridynamic body (types `osb_pd` and `bond_pd`): a particle grid, its families after
 /// pre-cracks, and the linearized stiffness of DESIGN.md §5.2, seen through Body and ParticleSet.
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -17,6 +18,8 @@ namespace peribeam::pd {
 struct PdOptions {
   double youngs_modulus = 1;     ///< E (stress)
   double poisson_ratio = 0.25;   ///< ν; bond-based bodies require 1/4
+  std::optional<double> density; ///< ρ (mass/length³), for the lumped mass matrix
+  std::string material;          ///< name of the material, for messages
   double horizon = 3;            ///< δ (length), >= Δx
   Influence influence = Influence::one;
   bool partial_volumes = false;  ///< partial-volume factors β near the horizon's edge
@@ -60,6 +63,12 @@ class PdBody : public Body, public ParticleSet {
   /// energy correction); affine families add a 6 × 6 form in the least-squares strain instead
   /// (docs/pd.md, "Solvers").
   void preconditioner_element_matrix(std::size_t e, Eigen::MatrixXd& ke) const override;
+  /// The material has a density.
+  void check_mass() const override;
+  /// Lumped mass: one element per particle, ρ V_p I₃.
+  std::size_t mass_element_count() const override { return grid_.size(); }
+  void mass_element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const override { nodes.assign(1, e); }
+  void mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const override;
   bool contains(const Vec3& x, double tol) const override;
   Basis basis_at(const Vec3& x) const override;
   std::vector<std::size_t> dofs_in(const Region& region, std::array<bool, 3> components) const override;

@@ -312,7 +312,7 @@ class FigureOutput : public Output {
     if (view_ == "line") {
       LinePlot plot;
       plot.x_label = "y (length)";
-      plot.y_label = field_ + " (length)";
+      plot.y_label = mode_ > 0 ? field_ + " of the mode (max |u| = 1)" : field_ + " (length)";
       for (const auto& l : lines) {
         const auto& v = field_ == "u_x" ? l.ux : field_ == "u_y" ? l.uy : l.uz;
         plot.series.push_back({l.body, l.y, v});
@@ -323,16 +323,20 @@ class FigureOutput : public Output {
       return;
     }
     for (auto& b : bodies) add_field(b.grid, field_);
+    // A mode shape has no unit: it is scaled to a largest displacement of 1.
+    const std::string label = mode_ > 0 ? (field_ == "displacement_magnitude" ? "|u| of the mode (max 1)"
+                                                                             : field_ + " of the mode (max |u| = 1)")
+                                        : field_label(field_);
     if (view_ == "deformed") {
       DeformedView v;
-      v.label = field_label(field_);
+      v.label = label;
       v.scale = p_.real("scale") > 0 ? p_.real("scale") : auto_scale(bodies);
       v.undeformed = p_.boolean("undeformed");
       style.title = title + " - deformed x" + format_number(v.scale);
       render_deformed(bodies, v, style, png);
     } else {
       SectionView v;
-      v.label = field_label(field_);
+      v.label = label;
       v.y = p_.real("y");
       style.title = title + " - " + field_ + " at y = " + format_number(v.y);
       render_section(bodies, v, style, png);

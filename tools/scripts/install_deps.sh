@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config
-  libeigen3-dev libsuitesparse-dev libopenblas-dev
+  libeigen3-dev libsuitesparse-dev libopenblas-dev libspectra-dev
   libgmsh-dev gmsh libcgal-dev libgmp-dev libmpfr-dev
   libvtk9-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -112,7 +112,7 @@ TEST(Outputs, BeamVtuReadBackGivesProbeValues) {
   EXPECT_EQ(g.cell_types.size(), 3u * 4u);  // 3 elements × 4 L9 cells, one triquadratic hex each
   EXPECT_EQ(g.cell_types.front(), VtuCell::triquadratic_hexahedron);
   for (const char* probe : {"corner", "mid"}) {
-    const auto& pj = nlohmann::json(r.results)["probes"][probe];
+    const nlohmann::json pj = r.results["probes"][probe];
     const std::size_t k = nearest(g, pj["point"]);
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(array(g, "displacement").values[3 * k + c], static_cast<double>(pj["displacement"][c]), 1e-12) << probe;
@@ -127,7 +127,7 @@ TEST(Outputs, BeamVtuReadBackGivesProbeValues) {
 TEST(Outputs, ParticleVtuReadBackGivesProbeValues) {
   const SceneRun r = run_scene("fig_pd_vtu", kBlock);
   const VtuGrid g = read_vtu(r.dir / "body_block.vtu");
-  const auto& pj = nlohmann::json(r.results)["probes"]["tip"];
+  const nlohmann::json pj = r.results["probes"]["tip"];
   const std::size_t k = nearest(g, pj["point"]);
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(array(g, "displacement").values[3 * k + c], static_cast<double>(pj["displacement"][c]), 1e-12);

@@ -67,11 +67,11 @@ TEST(SpringChain, TiedChainsAgreeBetweenEliminationAndSaddlePoint) {
   const double uy = 6 * (10.0 / 100 + 10.0 / 300);
   const double uz = -2 * (10.0 / 50 + 10.0 / 20);
   for (const RunResult* r : {&e, &s}) {
-    EXPECT_NEAR(r->results["probes"]["tip"]["displacement"][1].get<double>(), uy, 1e-12);
-    EXPECT_NEAR(r->results["probes"]["tip"]["displacement"][2].get<double>(), uz, 1e-12);
-    EXPECT_NEAR(r->results["probes"]["joint"]["displacement"][1].get<double>(), 6 * 0.1, 1e-12);
+    EXPECT_NEAR(r->results.probes.at("tip").displacement[1], uy, 1e-12);
+    EXPECT_NEAR(r->results.probes.at("tip").displacement[2], uz, 1e-12);
+    EXPECT_NEAR(r->results.probes.at("joint").displacement[1], 6 * 0.1, 1e-12);
     // The multiplier is the force the tie passes to the slave: minus the applied load.
-    auto f = r->results["couplings"][0]["force_on_slave"];
+    const auto f = r->results.couplings[0].facts["force_on_slave"];
     EXPECT_NEAR(f[1].get<double>(), -6.0, 1e-9);
     EXPECT_NEAR(f[2].get<double>(), 2.0, 1e-9);
   }

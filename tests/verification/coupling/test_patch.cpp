@@ -82,7 +82,7 @@ TEST(CouplingPatch, ReproducesTheFeBarAndCarriesTheLoadThroughTheBlock) {
     EXPECT_NEAR(tip, 1.0, 0.005) << c.name;
     EXPECT_NEAR(in_pd, 1.0, 0.01) << c.name;
     // The block carries the whole load: what enters at one end leaves at the other.
-    const auto& cj = nlohmann::json(cp.results)["couplings"][0];
+    const nlohmann::json cj = nlohmann::json(cp.results)["couplings"][0];
     const double load = c.c == 1 ? 10.0 : -1.0;
     EXPECT_NEAR(cj["force_on_particles_below_mid_y"][c.c].get<double>(), -load, 1e-6 * std::abs(load)) << c.name;
     EXPECT_NEAR(cj["force_on_particles_above_mid_y"][c.c].get<double>(), load, 1e-6 * std::abs(load)) << c.name;
@@ -294,8 +294,9 @@ TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
       std::printf("[ coupled / FE-only ] %s, %s: tip %.5f\n", name, c == 1 ? "axial" : "bending", tip);
       const int blocks = std::string(name) == "two blocks" ? 2 : 1;
       EXPECT_NEAR(tip, 1.0, 0.005 * blocks) << name;
-      ASSERT_EQ(nlohmann::json(cp.results)["couplings"].size(), 2u);
-      for (const auto& cj : nlohmann::json(cp.results)["couplings"]) {
+      const nlohmann::json couplings = nlohmann::json(cp.results)["couplings"];
+      ASSERT_EQ(couplings.size(), 2u);
+      for (const auto& cj : couplings) {
         // Each tie carries the load across: the particles it holds receive it in total (two-sided
         // block: ±load on its two ends; one-sided tie of the split beam: the load once).
         const double below = cj["force_on_particles_below_mid_y"][c].get<double>();

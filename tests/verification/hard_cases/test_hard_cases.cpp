@@ -340,12 +340,12 @@ TEST(HardCases, PeridynamicHorizonOfOneSpacing) {
                                             "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 1, partial_volumes: true, " +
                                             box + kPdRest)
                     .results;
-  ASSERT_EQ(warned["warnings"].size(), 1u);
-  EXPECT_NE(warned["warnings"][0].get<std::string>().find("< 2Δx"), std::string::npos) << warned["warnings"];
+  ASSERT_EQ(warned.warnings.size(), 1u);
+  EXPECT_NE(warned.warnings[0].find("< 2Δx"), std::string::npos) << warned.warnings[0];
   auto quiet = test::run_scene_text(k, std::string(kPdHead) + "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 3, " +
                                            box + kPdRest)
                    .results;
-  EXPECT_TRUE(quiet["warnings"].empty());
+  EXPECT_TRUE(quiet.warnings.empty());
 }
 
 // Expected: a crack through the whole section cuts the loaded end loose: the run stops with exit

@@ -19,7 +19,7 @@ Units: mm, N, MPa, s, mass in tonnes (density 2.7e-9 t/mm^3): frequencies in Hz.
     python3 make_reference.py --modes 12         # eigenvalues per symmetry class
     python3 make_reference.py --reanalyze reference.json   # summaries only, no solves
 
-Never run from ctest: the default ladder takes about half an hour on 2 cores.
+Never run from ctest: the default ladder takes about an hour on one core.
 """
 
 import argparse
@@ -84,7 +84,7 @@ SAMPLE_XZ = [(0.0, 0.0), (1.5, 0.0), (0.0, 10.25), (1.5, 10.25), (0.0, 20.5), (1
              (20.5, 20.5), (20.5, 23.5)]
 BEAM_FRACTION_MIN = 0.9      # global (beam) mode if the beam kinematics explain >= 90 %
 
-DEFAULT_LEVELS = [1, 2, 3]
+DEFAULT_LEVELS = [1, 2, 3, 4]
 DEFAULT_MODES = 12           # eigenvalues per symmetry class
 DEFAULT_REPORT = 12          # at least this many full-beam modes must be complete
 FULL_CHECK_LEVELS = [1]      # also solved as full models (symmetry check)
@@ -511,6 +511,7 @@ def summarize(rows, n_report, tol):
                 unc = max(abs(rr["extrapolated"] - f43), rr["gci_fine"] * fs[-1])
                 b["best_Hz"] = rr["extrapolated"]
                 b["uncertainty_Hz"] = unc
+                b["gci_fine"] = rr["gci_fine"]
                 b["method"] = "three-level Richardson (observed order)"
             else:
                 b["observed_order"] = rr.get("order")
@@ -553,6 +554,11 @@ def print_summary(rows, table, best, ok, n_report, tol):
     if not ok:
         print("WARNING: only %d complete modes (< %d): increase --modes"
               % (sum(1 for t in table if t["complete"]), n_report))
+    bad = [(r["level"], md["key"], md["nodal_points"]) for r in rows for md in r["modes"]
+           if not md["order_consistent"]]
+    if bad:
+        print("WARNING: beam modes whose sign changes along y do not match their order: %s"
+              % bad)
     glob = [t for t in table if t["family"] != "other" and t["rel_change_last"] is not None]
     if glob:
         worst = max(abs(t["rel_change_last"]) for t in glob)

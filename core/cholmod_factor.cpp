@@ -1,0 +1,131 @@
+#include "core/cholmod_factor.hpp"
+
+#include <cholmod.h>
+
+#include <limits>
+
+#include "core/solver_checks.hpp"
+#include "core/stage_timer.hpp"
+
+namespace peribeam {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Views an Eigen column-compressed matrix as a cholmod_sparse (no copy).
+cholmod_sparse view(const SparseMatrix& a, int stype) {
+  cholmod_sparse m{};
+  m.nrow = a.rows();
+  m.ncol = a.cols();
+  m.nzmax = a.nonZeros();
+  m.p = const_cast<SparseIndex*>(a.outerIndexPtr());
+  m.i = const_cast<SparseIndex*>(a.innerIndexPtr());
+  m.x = const_cast<double*>(a.valuePtr());
+  m.stype = stype;
+  m.itype = CHOLMOD_LONG;
+  m.xtype = CHOLMOD_REAL;
+  m.dtype = CHOLMOD_DOUBLE;
+  m.sorted = 1;
+  m.packed = 1;
+  return m;
+}
+
+}  // namespace
+
+struct CholmodFactor::Impl {
+  Impl() {
+    cholmod_l_start(&c_);
+    c_.supernodal = CHOLMOD_SUPERNODAL;
+    c_.print = 0;
+    c_.error_handler = nullptr;
+  }
+  ~Impl() {
+    if (l_) cholmod_l_free_factor(&l_, &c_);
+    cholmod_l_finish(&c_);
+  }
+  /// Orders ("auto", "amd", "metis", "nesdis"), analyses and factors `upper` (compressed); records
+  /// analysis time, flops, factor time, size, memory and rcond in st. Throws SingularMatrixError
+  /// (with the failing equation) for indefinite or numerically singular matrices.
+  void factor(const SparseMatrix& upper, const std::string& ordering, double singular_rcond, SolveStats& st) {
+    if (l_) cholmod_l_free_factor(&l_, &c_);
+    if (ordering != "auto") {
+      // One ordering only; nested dissection pays on 3D particle grids (less fill than AMD).
+      c_.nmethods = 1;
+      c_.method[0].ordering = ordering == "amd" ? CHOLMOD_AMD : ordering == "metis" ? CHOLMOD_METIS : CHOLMOD_NESDIS;
+      c_.postorder = 1;
+    }
+    cholmod_sparse m = view(upper, 1);
+    auto t0 = Clock::now();
+    l_ = cholmod_l_analyze(&m, &c_);
+    if (!l_ || c_.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
+    st.analyze_seconds = seconds_since(t0);
+    st.factor_flops = c_.fl;
+    cholmod_l_factorize(&m, l_, &c_);
+    st.factor_seconds = seconds_since(t0);
+    if (c_.status == CHOLMOD_NOT_POSDEF) {
+      long col = static_cast<long>(l_->minor);
+      long orig = l_->Perm && col < static_cast<long>(l_->n) ? static_cast<SparseIndex*>(l_->Perm)[col] : -1;
+      throw SingularMatrixError("cholmod: the matrix is not positive definite (zero or negative pivot at equation " +
+                                    std::to_string(orig) + ")",
+                                orig);
+    }
+    if (c_.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c_.status) + ")");
+    // CHOLMOD's estimate is (min diag L / max diag L)²: cheap and rough, reported so
+    // that ill-conditioned (slender, high-order, high-contrast) models show how close they are.
+    const double rcond = cholmod_l_rcond(l_, &c_);
+    st.rcond = rcond;
+    if (!(rcond > singular_rcond)) {
+      // Locate the smallest pivot: it sits on (one of) the dofs that nothing holds.
+      long where = -1;
+      if (cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, l_, &c_)) {
+        const auto* lp = static_cast<const SuiteSparse_long*>(l_->p);
+        const auto* lx = static_cast<const double*>(l_->x);
+        const auto* perm = static_cast<const SuiteSparse_long*>(l_->Perm);
+        double smallest = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < l_->n; ++j)
+          if (std::abs(lx[lp[j]]) < smallest) {
+            smallest = std::abs(lx[lp[j]]);
+            where = perm ? static_cast<long>(perm[j]) : static_cast<long>(j);
+          }
+      }
+      throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) +
+                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) + ")",
+                                where);
+    }
+    st.factor_nnz = c_.lnz;
+    st.factor_mib = static_cast<double>(c_.memory_usage) / (1024.0 * 1024.0);
+  }
+
+  /// x = A⁻¹ rhs with the factor.
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
+    cholmod_dense bd{};
+    bd.nrow = rhs.size();
+    bd.ncol = 1;
+    bd.nzmax = rhs.size();
+    bd.d = rhs.size();
+    bd.x = const_cast<double*>(rhs.data());
+    bd.xtype = CHOLMOD_REAL;
+    bd.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* xd = cholmod_l_solve(CHOLMOD_A, l_, &bd, &c_);
+    if (!xd) throw NumericalError("cholmod: solve failed");
+    Eigen::VectorXd out = Eigen::Map<Eigen::VectorXd>(static_cast<double*>(xd->x), rhs.size());
+    cholmod_l_free_dense(&xd, &c_);
+    return out;
+  }
+
+  cholmod_common c_;
+  cholmod_factor* l_ = nullptr;
+};
+
+
+CholmodFactor::CholmodFactor() : impl_(std::make_unique<Impl>()) {}
+CholmodFactor::~CholmodFactor() = default;
+
+void CholmodFactor::factor(const SparseMatrix& upper, const std::string& ordering, double singular_rcond, SolveStats& st) {
+  impl_->factor(upper, ordering, singular_rcond, st);
+}
+
+Eigen::VectorXd CholmodFactor::solve(const Eigen::VectorXd& rhs) const { return impl_->solve(rhs); }
+
+}  // namespace peribeam

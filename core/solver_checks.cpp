@@ -1,0 +1,82 @@
+#include "core/solver_checks.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace peribeam {
+
+std::string sci(double v) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::scientific << v;
+  return o.str();
+}
+
+void check_accuracy(const LinearSolver& s, const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
+                    const Eigen::VectorXd& b, SolveStats& st) {
+  st.backward_error = backward_error(a, storage, x, b);
+  const bool by_residual = std::string(s.tolerance_kind()) == "relative_residual";
+  const double value = by_residual ? st.residual : st.backward_error;
+  // An ill-conditioned system's relative residual has a floor near ε·cond that no solver goes below
+  // (coupled slender beams: 1e-10 … 1e-9); at round-off backward error the solution is exact for a
+  // matrix within ε of A, so a residual tolerance below that floor is not held against it.
+  if (by_residual && st.backward_error <= kRoundoffBackwardError) return;
+  if (!(value <= s.tolerance()))
+    throw NumericalError(st.solver + ": " + (by_residual ? "relative residual " : "backward error ") + sci(value) +
+                         " exceeds the tolerance " + sci(s.tolerance()) + " (relative residual " + sci(st.residual) +
+                         "; singular or extremely ill-conditioned system)");
+}
+
+SolveStats start_stats(const LinearSolver& s, const SparseMatrix& a) {
+  SolveStats st;
+  st.solver = s.kind();
+  st.unknowns = a.rows();
+  st.matrix_nnz = a.nonZeros();
+  return st;
+}
+
+
+const char* to_string(ConstraintMethod m) {
+  return m == ConstraintMethod::eliminate ? "eliminate" : "saddle_point";
+}
+
+double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  Eigen::VectorXd colsum = Eigen::VectorXd::Zero(a.cols());
+  for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(a, c); it; ++it) {
+      colsum[c] += std::abs(it.value());
+      if (storage == Storage::upper && it.row() != c) colsum[it.row()] += std::abs(it.value());
+    }
+  // For a full matrix the ∞-norm is the largest row sum; symmetric ones equal their column sums.
+  double norm_a = 0;
+  if (storage == Storage::full) {
+    Eigen::VectorXd rowsum = Eigen::VectorXd::Zero(a.rows());
+    for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+      for (SparseMatrix::InnerIterator it(a, c); it; ++it) rowsum[it.row()] += std::abs(it.value());
+    norm_a = rowsum.size() ? rowsum.maxCoeff() : 0.0;
+  } else {
+    norm_a = colsum.size() ? colsum.maxCoeff() : 0.0;
+  }
+  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
+                                                : Eigen::VectorXd(a * x);
+  r -= b;
+  const double den = norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+  return den > 0 ? r.lpNorm<Eigen::Infinity>() / den : 0.0;
+}
+
+SparseMatrix symmetric_full(const SparseMatrix& upper) {
+  SparseMatrix full = upper.selfadjointView<Eigen::Upper>();
+  full.makeCompressed();
+  return full;
+}
+
+double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& b) {
+  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
+                                                : Eigen::VectorXd(a * x);
+  r -= b;
+  const double nb = b.norm();
+  return nb > 0 ? r.norm() / nb : r.norm();
+}
+
+}  // namespace peribeam
