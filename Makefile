@@ -31,8 +31,13 @@ OUT ?= results/$(basename $(notdir $(SCENE)))
 run: peribeam
 	$(BUILD)/tools/peribeam run $(SCENE) -o $(OUT)
 
+# Tests run with their own TMPDIR, which must be empty afterwards: a test that leaves files behind fails.
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@tmp=$$(mktemp -d); \
+	(cd $(BUILD) && TMPDIR=$$tmp ctest --output-on-failure -j $(JOBS)); rc=$$?; \
+	left=$$(ls -A $$tmp); rm -rf $$tmp; \
+	if [ -n "$$left" ]; then echo "tests left files in their temporary folder: $$left"; [ $$rc -ne 0 ] || rc=1; fi; \
+	exit $$rc
 
 # Issue 8: the whole test suite under ASan + UBSan (build-asan; slow: ~3x the Release run), and the
 # scene parser under libFuzzer for FUZZ_SECONDS (build-fuzz, clang). docs/robustness.md has the details.

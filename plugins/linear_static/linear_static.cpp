@@ -1,6 +1,7 @@
 #include "plugins/linear_static/linear_static.hpp"
 
 #include "core/analysis.hpp"
+#include "core/options.hpp"
 #include "core/run.hpp"
 
 namespace peribeam::linear_static {
@@ -8,6 +9,11 @@ namespace peribeam::linear_static {
 namespace {
 
 /// K u = f under the constraints and couplings, with the scene's solver.
+struct LinearStaticOptions {
+  template <class F>
+  void fields(F&) {}
+};
+
 class LinearStatic : public Analysis {
  public:
   void run(Run& run) const override {
@@ -23,9 +29,10 @@ class LinearStatic : public Analysis {
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  reg.add_type<Analysis>(Kind::analysis, "linear_static",
-                         "linear static analysis: K u = f under the constraints and couplings (the default)", Schema{},
-                         [](const ParamSet&, BuildContext&) { return std::make_shared<LinearStatic>(); });
+  add_options<Analysis, LinearStaticOptions>(
+      reg, Kind::analysis, "linear_static",
+      "linear static analysis: K u = f under the constraints and couplings (the default)",
+      [](const LinearStaticOptions&, const ParamSet&, BuildContext&) { return std::make_shared<LinearStatic>(); });
   reg.set_default(Kind::analysis, "linear_static");
 }
 

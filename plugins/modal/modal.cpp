@@ -9,6 +9,7 @@
 #include "core/analysis.hpp"
 #include "core/cholmod_factor.hpp"
 #include "core/elimination.hpp"
+#include "core/options.hpp"
 #include "core/particle_set.hpp"
 #include "core/run.hpp"
 
@@ -70,6 +71,14 @@ struct ModalOptions {
   double tolerance = 1e-10;
   int subspace = 0;
   int max_restarts = 1000;
+  template <class F>
+  void fields(F& f) {
+    f("modes", modes, "number of natural modes, the lowest frequencies first").in_range(1.0, 1000.0);
+    f("tolerance", tolerance, "Lanczos convergence tolerance of the Ritz values (Spectra)").in_range(0.0, 1e-2, true);
+    f("subspace", subspace, "Lanczos subspace size (0 = max(2·modes + 1, 20), at most the number of unknowns)")
+        .in_range(0.0, std::nullopt);
+    f("max_restarts", max_restarts, "largest number of implicit restarts").in_range(1.0, std::nullopt);
+  }
 };
 
 /// The lowest natural modes of K φ = ω² M φ under the scene's constraints and couplings.
@@ -287,25 +296,10 @@ class Modal : public Analysis {
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  Schema s;
-  s.optional("modes", ParamType::integer, 6L, "number of natural modes, the lowest frequencies first").in_range(1.0, 1000.0);
-  s.optional("tolerance", ParamType::real, 1e-10, "Lanczos convergence tolerance of the Ritz values (Spectra)")
-      .in_range(0.0, 1e-2, true);
-  s.optional("subspace", ParamType::integer, 0L,
-             "Lanczos subspace size (0 = max(2·modes + 1, 20), at most the number of unknowns)")
-      .in_range(0.0, std::nullopt);
-  s.optional("max_restarts", ParamType::integer, 1000L, "largest number of implicit restarts").in_range(1.0, std::nullopt);
-  reg.add_type<Analysis>(
-      Kind::analysis, "modal",
-      "natural frequencies and mode shapes, K φ = ω² M φ, by shift-invert Lanczos (Spectra) on CHOLMOD", s,
-      [](const ParamSet& p, BuildContext&) {
-        ModalOptions o;
-        o.modes = static_cast<int>(p.integer("modes"));
-        o.tolerance = p.real("tolerance");
-        o.subspace = static_cast<int>(p.integer("subspace"));
-        o.max_restarts = static_cast<int>(p.integer("max_restarts"));
-        return std::make_shared<Modal>(o, p.where);
-      });
+  add_options<Analysis, ModalOptions>(
+      reg, Kind::analysis, "modal",
+      "natural frequencies and mode shapes, K φ = ω² M φ, by shift-invert Lanczos (Spectra) on CHOLMOD",
+      [](const ModalOptions& o, const ParamSet& p, BuildContext&) { return std::make_shared<Modal>(o, p.where); });
 }
 
 }  // namespace peribeam::modal

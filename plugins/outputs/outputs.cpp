@@ -18,6 +18,7 @@
 #include "core/material.hpp"
 #include "core/model.hpp"
 #include "core/object_factory.hpp"
+#include "core/options.hpp"
 #include "core/output.hpp"
 #include "core/results.hpp"
 #include "core/particle_set.hpp"
@@ -222,28 +223,82 @@ class AxisCsvOutput : public Output {
   }
 };
 
+/// The reconstructed solid's resolution along beam axes, shared by vtu and figure.
+template <class F>
+void axial_cells_field(F& f, int& axial_cells) {
+  f("axial_cells", axial_cells, "cells per beam element along the axis in the reconstructed solid").in_range(1.0, 16.0);
+}
+
+struct VtuOptions {
+  int axial_cells = 1;
+  template <class F>
+  void fields(F& f) {
+    axial_cells_field(f, axial_cells);
+  }
+};
+
+struct AxisCsvOptions {
+  template <class F>
+  void fields(F&) {}
+};
+
+struct FigureOptions {
+  std::string view = "deformed", field = "displacement_magnitude";
+  double scale = 0;
+  bool undeformed = true;
+  std::optional<double> y;
+  std::string camera = "iso";
+  double zoom = 1;
+  int width = 1280, height = 960;
+  std::array<double, 3> background{1, 1, 1};
+  std::optional<std::string> title, file;
+  int mode = 0;
+  int axial_cells = 1;
+  template <class F>
+  void fields(F& f) {
+    f.choice("view", view, {"deformed", "section_stress", "line"},
+             "deformed (shape coloured by field), section_stress (field across the plane at y, FE and PD), "
+             "line (u along the axis)");
+    f.choice("field", field, field_names(), "field drawn (colour, or the line plot's u component)");
+    f("scale", scale, "displacement magnification of the deformed view; 0 = auto (largest |u| a tenth of the size)")
+        .in_range(0.0, std::nullopt);
+    f("undeformed", undeformed, "draw the undeformed shape's edges in grey (deformed view)");
+    f("y", y, "position of the section plane (section_stress view)").with_unit("length");
+    f.choice("camera", camera, {"iso", "side", "top", "end"},
+             "camera preset of the deformed view (the section view looks along +y)");
+    f("zoom", zoom, "camera zoom factor (> 1 closer)").positive();
+    f("width", width, "image width").with_unit("pixel").in_range(16.0, 8192.0);
+    f("height", height, "image height").with_unit("pixel").in_range(16.0, 8192.0);
+    f("background", background, "background colour (RGB in [0, 1])").in_range(0.0, 1.0);
+    f("title", title, "title text (default: scene name and title; the view and scale are appended)");
+    f("file", file, "PNG file name in the result folder (default from view and field)");
+    f("mode", mode, "0: the static solution; k >= 1: mode shape k of a modal run (largest displacement 1)")
+        .in_range(0.0, std::nullopt);
+    axial_cells_field(f, axial_cells);
+  }
+};
+
 /// A figure: deformed shape, section-plane field or line plot (see docs/outputs.md).
 class FigureOutput : public Output {
  public:
-  explicit FigureOutput(const ParamSet& p) : p_(p) {
-    view_ = p.string("view");
-    field_ = p.string("field");
-    if (view_ == "section_stress" && !p.has("y")) p.fail("", "view section_stress needs y, the position of the plane");
+  FigureOutput(const FigureOptions& o, const ParamSet& p) : o_(o), p_(p) {
+    view_ = o.view;
+    field_ = o.field;
+    if (view_ == "section_stress" && !o.y) p.fail("", "view section_stress needs y, the position of the plane");
     if (view_ == "line" && field_ != "u_x" && field_ != "u_y" && field_ != "u_z")
       p.fail("field", "a line plot shows u_x, u_y or u_z along the axis, not '" + field_ + "'");
-    style_.width = static_cast<int>(p.integer("width"));
-    style_.height = static_cast<int>(p.integer("height"));
-    const auto bg = p.vec3("background");
-    style_.background = {bg[0], bg[1], bg[2]};
-    style_.camera = p.string("camera");
-    style_.zoom = p.real("zoom");
-    mode_ = static_cast<int>(p.integer("mode"));
+    style_.width = o.width;
+    style_.height = o.height;
+    style_.background = o.background;
+    style_.camera = o.camera;
+    style_.zoom = o.zoom;
+    mode_ = o.mode;
     if (mode_ > 0 && field_ != "displacement_magnitude" && field_.rfind("u_", 0) != 0)
       p.fail("field", "a mode shape is drawn with displacement_magnitude, u_x, u_y or u_z, not '" + field_ + "'");
     const std::string suffix = mode_ > 0 ? "_mode" + std::to_string(mode_) : "";
-    if (p.has("file")) file_ = p.string("file");
+    if (o.file) file_ = *o.file;
     else if (view_ == "deformed") file_ = "deformed_" + field_ + suffix + ".png";
-    else if (view_ == "section_stress") file_ = "section_" + field_ + suffix + "_y" + format_number(p.real("y")) + ".png";
+    else if (view_ == "section_stress") file_ = "section_" + field_ + suffix + "_y" + format_number(*o.y) + ".png";
     else file_ = "line_" + field_ + suffix + ".png";
     if (std::filesystem::path(file_).extension() != ".png") p.fail("file", "figure files are PNG: name them *.png");
   }
@@ -261,7 +316,7 @@ class FigureOutput : public Output {
     std::vector<FigureBody> bodies;
     if (view_ != "line")
       for (std::size_t k = 0; k < run.bodies.size(); ++k) {
-        VtuGrid g = body_grid(run, k, static_cast<int>(p_.integer("axial_cells")));
+        VtuGrid g = body_grid(run, k, o_.axial_cells);
         if (g.points.empty()) continue;
         if (mode_ > 0) use_mode(g, mode_, "body '" + run.bodies[k]->name() + "'");
         bodies.push_back(to_figure_body(run.bodies[k]->name(), std::move(g)));
@@ -303,7 +358,7 @@ class FigureOutput : public Output {
   void draw(const Results& results, std::vector<FigureBody>& bodies, const std::vector<AxisLine>& lines,
             const std::filesystem::path& png) const {
     FigureStyle style = style_;
-    std::string title = p_.has("title") ? p_.string("title") : run_title(results);
+    std::string title = o_.title ? *o_.title : run_title(results);
     if (mode_ > 0) {
       title += " - mode " + std::to_string(mode_);
       if (results.modal && static_cast<std::size_t>(mode_) <= results.modal->modes.size())
@@ -330,20 +385,21 @@ class FigureOutput : public Output {
     if (view_ == "deformed") {
       DeformedView v;
       v.label = label;
-      v.scale = p_.real("scale") > 0 ? p_.real("scale") : auto_scale(bodies);
-      v.undeformed = p_.boolean("undeformed");
+      v.scale = o_.scale > 0 ? o_.scale : auto_scale(bodies);
+      v.undeformed = o_.undeformed;
       style.title = title + " - deformed x" + format_number(v.scale);
       render_deformed(bodies, v, style, png);
     } else {
       SectionView v;
       v.label = label;
-      v.y = p_.real("y");
+      v.y = *o_.y;
       style.title = title + " - " + field_ + " at y = " + format_number(v.y);
       render_section(bodies, v, style, png);
     }
   }
 
-  ParamSet p_;
+  FigureOptions o_;
+  ParamSet p_;  ///< where the figure's entry is, for errors found while drawing
   std::string view_, field_, file_;
   int mode_ = 0;
   FigureStyle style_;
@@ -462,52 +518,19 @@ std::vector<AxisLine> axis_lines(const RunResult& run, const Eigen::VectorXd* fi
 }
 
 void register_plugin(Registry& reg) {
-  auto axial = [](Schema& s) {
-    s.optional("axial_cells", ParamType::integer, 1L, "cells per beam element along the axis in the reconstructed solid")
-        .in_range(1.0, 16.0);
-  };
-  {
-    Schema s;
-    axial(s);
-    reg.add_type<Output>(Kind::output, "vtu",
-                         "ParaView files: body_<name>.vtu per body (beam solids, PD particles; modal: a point array "
-                         "mode_<k> per mode) and bodies.pvd", s,
-                         [](const ParamSet& p, BuildContext&) { return std::make_shared<VtuOutput>(static_cast<int>(p.integer("axial_cells"))); });
-  }
-  {
-    Schema s;
-    reg.add_type<Output>(Kind::output, "axis_csv",
-                         "line_<body>.csv: y, u_x, u_y, u_z at the section centroid along each beam (modal: "
-                         "line_<body>_mode_<k>.csv per mode)",
-                         s, [](const ParamSet&, BuildContext&) { return std::make_shared<AxisCsvOutput>(); });
-  }
-  {
-    Schema s;
-    s.optional("view", ParamType::choice, std::string("deformed"),
-               "deformed (shape coloured by field), section_stress (field across the plane at y, FE and PD), "
-               "line (u along the axis)")
-        .choices = {"deformed", "section_stress", "line"};
-    s.optional("field", ParamType::choice, std::string("displacement_magnitude"), "field drawn (colour, or the line plot's u component)")
-        .choices = field_names();
-    s.optional("scale", ParamType::real, 0.0, "displacement magnification of the deformed view; 0 = auto (largest |u| a tenth of the size)")
-        .in_range(0.0, std::nullopt);
-    s.optional("undeformed", ParamType::boolean, true, "draw the undeformed shape's edges in grey (deformed view)");
-    s.add("y", ParamType::real, "position of the section plane (section_stress view)").with_unit("length");
-    s.optional("camera", ParamType::choice, std::string("iso"), "camera preset of the deformed view (the section view looks along +y)")
-        .choices = {"iso", "side", "top", "end"};
-    s.optional("zoom", ParamType::real, 1.0, "camera zoom factor (> 1 closer)").positive();
-    s.optional("width", ParamType::integer, 1280L, "image width").with_unit("pixel").in_range(16.0, 8192.0);
-    s.optional("height", ParamType::integer, 960L, "image height").with_unit("pixel").in_range(16.0, 8192.0);
-    s.optional("background", ParamType::vec3, std::vector<double>{1, 1, 1}, "background colour (RGB in [0, 1])").in_range(0.0, 1.0);
-    s.add("title", ParamType::string, "title text (default: scene name and title; the view and scale are appended)");
-    s.add("file", ParamType::string, "PNG file name in the result folder (default from view and field)");
-    s.optional("mode", ParamType::integer, 0L,
-               "0: the static solution; k >= 1: mode shape k of a modal run (largest displacement 1)")
-        .in_range(0.0, std::nullopt);
-    axial(s);
-    reg.add_type<Output>(Kind::output, "figure", "PNG figure drawn offscreen with VTK (deformed shape, section plane, line plot)", s,
-                         [](const ParamSet& p, BuildContext&) { return std::make_shared<FigureOutput>(p); });
-  }
+  add_options<Output, VtuOptions>(
+      reg, Kind::output, "vtu",
+      "ParaView files: body_<name>.vtu per body (beam solids, PD particles; modal: a point array mode_<k> per mode) "
+      "and bodies.pvd",
+      [](const VtuOptions& o, const ParamSet&, BuildContext&) { return std::make_shared<VtuOutput>(o.axial_cells); });
+  add_options<Output, AxisCsvOptions>(
+      reg, Kind::output, "axis_csv",
+      "line_<body>.csv: y, u_x, u_y, u_z at the section centroid along each beam (modal: line_<body>_mode_<k>.csv per "
+      "mode)",
+      [](const AxisCsvOptions&, const ParamSet&, BuildContext&) { return std::make_shared<AxisCsvOutput>(); });
+  add_options<Output, FigureOptions>(
+      reg, Kind::output, "figure", "PNG figure drawn offscreen with VTK (deformed shape, section plane, line plot)",
+      [](const FigureOptions& o, const ParamSet& p, BuildContext&) { return std::make_shared<FigureOutput>(o, p); });
 }
 
 std::vector<std::filesystem::path> render_results(const Kernel& kernel, const std::vector<std::filesystem::path>& dirs,

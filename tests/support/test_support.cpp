@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
+#include <vector>
 #include <sstream>
 
 #include "core/scene.hpp"
@@ -19,12 +21,39 @@ Kernel make_kernel() {
   return k;
 }
 
+namespace {
+/// Every folder temp_dir made, removed when the test program ends: also after an assertion that
+/// returned early from a test or an exception that skipped the test's own clean-up.
+class TempDirs {
+ public:
+  void add(const std::filesystem::path& d) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(d);
+  }
+  ~TempDirs() {
+    for (const auto& d : dirs_) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::filesystem::path> dirs_;
+};
+TempDirs& temp_dirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+}  // namespace
+
 std::filesystem::path temp_dir(const std::string& tag) {
   static std::atomic<int> counter{0};
   auto dir = std::filesystem::temp_directory_path() /
              ("peribeam_test_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  temp_dirs().add(dir);
   return dir;
 }
 

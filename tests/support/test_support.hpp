@@ -9,7 +9,8 @@ namespace peribeam::test {
 
 /// A kernel with every built-in plugin registered.
 Kernel make_kernel();
-/// A fresh empty folder under the system temp dir, unique per call.
+/// A fresh empty folder under the system temp dir, unique per call; removed with its content when
+/// the test program ends (tests may remove it earlier).
 std::filesystem::path temp_dir(const std::string& tag);
 /// Writes text to a file (creating parent folders) and returns its path.
 std::filesystem::path write_text(const std::filesystem::path& path, const std::string& text);
