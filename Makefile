@@ -50,7 +50,7 @@ fuzz:
 clean:
 	rm -rf $(BUILD)
 
-# The seed's table (DESIGN.md §8): FE-only TE-1 and L9, coupled TE1-PD and L9-PD, as Markdown and
+# The seed's table (docs/seed_ibeam.md): FE-only TE-1 and L9, coupled TE1-PD and L9-PD, as Markdown and
 # CSV with the seed paper's values beside ours. The coupled runs take ~2 min and ~8 GB each.
 SEED_OUT ?= results/seed
 seed-table: peribeam
@@ -60,7 +60,7 @@ seed-table: peribeam
 	  --reference share/reference/seed_table.json --csv $(SEED_OUT)/seed_table.csv | tee $(SEED_OUT)/seed_table.md
 	@echo "table: $(SEED_OUT)/seed_table.md and $(SEED_OUT)/seed_table.csv"
 
-# Speed against error (docs/benchmarks.md, DESIGN.md §8): the model ladders of share/bench/ (square
+# Speed against error (docs/benchmarks.md): the model ladders of share/bench/ (square
 # cantilever, seed-like I-beam, PD cantilever block, PD block scaling), niced, then spliced into
 # docs/benchmarks.md with the machine and what changed since the kept measurement (docs/bench/*.json).
 # BENCH_FLAGS=--slow (the default) includes the coupled I-beam models and the large PD sizes: about

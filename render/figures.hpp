@@ -1,5 +1,5 @@
 #pragma once
-/// Offscreen PNG figures drawn with VTK (DESIGN.md §7). The interface speaks std only: bodies come
+/// Offscreen PNG figures drawn with VTK (docs/outputs.md). The interface speaks std only: bodies come
 /// as VtuGrid (the same data as the .vtu files, so `peribeam render` draws from files what a run
 /// draws from memory). VTK headers stay in figures.cpp.
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-/// `peribeam bench`: speed against error (DESIGN.md §8). Runs a ladder of models of one scene — each
+/// `peribeam bench`: speed against error (docs/benchmarks.md). Runs a ladder of models of one scene — each
 /// model a `peribeam run` of a scene with `--set` overrides, in its own process so that its peak
 /// memory is its own — and tabulates DOFs, time per stage, peak memory, probe values and their
 /// relative error against a reference, with the Pareto front of (wall time, error) marked.

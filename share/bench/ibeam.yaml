@@ -1,4 +1,4 @@
-# Speed against error on the seed-like I-beam of DESIGN.md §8 (share/scenes/ibeam_l9.yaml: 10 B4
+# Speed against error on the seed-like I-beam (docs/seed_ibeam.md) (share/scenes/ibeam_l9.yaml: 10 B4
 # elements, 30 N over the free-end patch), against the converged CalculiX C3D20 solid
 # (tests/verification/reference/ibeam_ccx/reference.json, best estimate). The scene's figures and
 # files are switched off: the ladder times the model, not the renderer.

@@ -1,4 +1,4 @@
-# The PD block of the seed-like I-beam alone (DESIGN.md §8): the whole I-section (369 particles per
+# The PD block of the seed-like I-beam alone (docs/seed_ibeam.md): the whole I-section (369 particles per
 # layer at Δx = 1 mm, δ = 2 mm) extruded over y ∈ [399.5, 600.5] — 201 layers, 74169 particles,
 # 222507 DOFs, as in ibeam_l9_pd.yaml. Clamped over the first two layers (one horizon), 30 N in −z
 # spread over the last layer. A scaling benchmark (share/bench/pd_block.yaml) varies the length.

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Records, or checks, what every shipped scene and every ladder model computes.
 
-    baseline.py record PERIBEAM OUT.json [--only SUBSTRING] [--skip-slow]
-    baseline.py check  PERIBEAM BASELINE.json [--only SUBSTRING] [--skip-slow]
+    baseline.py record PERIBEAM OUT.json [--only SUBSTRING]... [--exclude SUBSTRING]... [--skip-slow]
+    baseline.py check  PERIBEAM BASELINE.json [--only SUBSTRING]... [--exclude SUBSTRING]... [--skip-slow]
 
 Each case is one `peribeam run` of a scene of share/scenes/ (outputs switched off: figures do not
 change numbers) or of one model of a ladder of share/bench/ (its scene and --set overrides). From
 results.json it keeps what a refactoring must not change: DOF counts, solver statistics (name,
 constraint method, unknowns, stored nonzeros, iterations, factor size and flops) and every probe's
-displacement. `check` compares a new run against the recorded one: integers exactly, displacements
+displacement (`record` adds to an existing file). `check` compares a new run against the recorded one: integers exactly, displacements
 to 1e-12 relative to the largest component of the probe, and lists every difference.
 
 Runs use one thread (OMP_NUM_THREADS=1, OPENBLAS_NUM_THREADS=1): parallel assembly adds element
@@ -103,12 +103,15 @@ def main():
     ap.add_argument("mode", choices=["record", "check"])
     ap.add_argument("peribeam")
     ap.add_argument("file")
-    ap.add_argument("--only", default="")
+    ap.add_argument("--only", action="append", default=[], help="run the cases whose id contains one of these")
+    ap.add_argument("--exclude", action="append", default=[], help="skip the cases whose id contains one of these")
     ap.add_argument("--skip-slow", action="store_true")
     a = ap.parse_args()
-    selected = [c for c in cases(a.skip_slow) if a.only in c[0]]
-    baseline = json.loads(pathlib.Path(a.file).read_text()) if a.mode == "check" else {}
-    recorded, problems = {}, []
+    selected = [c for c in cases(a.skip_slow)
+                if (not a.only or any(o in c[0] for o in a.only)) and not any(x in c[0] for x in a.exclude)]
+    existing = pathlib.Path(a.file).exists()
+    baseline = json.loads(pathlib.Path(a.file).read_text()) if existing else {}
+    recorded, problems = dict(baseline), []  # record adds to (or replaces cases of) an existing file
     for k, (case, scene, overrides, _) in enumerate(selected):
         print(f"[{k + 1}/{len(selected)}] {case}", file=sys.stderr, flush=True)
         got = run_case(a.peribeam, scene, overrides)

@@ -9,4 +9,4 @@ peribeam_test(verification_coupling verification coupling/test_patch.cpp couplin
 target_link_libraries(verification_coupling PRIVATE peribeam_osb_pd)
 peribeam_test(verification_hard_cases verification hard_cases/test_hard_cases.cpp)
 target_link_libraries(verification_hard_cases PRIVATE peribeam_osb_pd)
-peribeam_test(verification_modal verification modal/test_modal.cpp)
+peribeam_test(verification_modal verification modal/test_modal.cpp modal/test_modal_ibeam.cpp)

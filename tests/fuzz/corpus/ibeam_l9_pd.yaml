@@ -1,4 +1,4 @@
-# The seed-like I-beam of DESIGN.md §8 as the seed's L9–PD model: a peridynamic block over the
+# The seed-like I-beam (docs/seed_ibeam.md) as the seed's L9–PD model: a peridynamic block over the
 # whole section for 400 ≤ y ≤ 600 (Δx = 1 mm, δ = 2 mm, 201 layers of 369 particles: 222507 DOFs),
 # embedded in the L9 beam (10 B4 elements) and tied to it by Lagrange multipliers.
 # Remainder choice (the seed's 7911 FE DOFs): over 400..600 the beam keeps every part except the

@@ -1,4 +1,4 @@
-# The seed-like I-beam of DESIGN.md §8 as the seed's TE1–PD model: a peridynamic block over the
+# The seed-like I-beam (docs/seed_ibeam.md) as the seed's TE1–PD model: a peridynamic block over the
 # whole section for 400 ≤ y ≤ 600 (Δx = 1 mm, δ = 2 mm, 201 layers of 369 particles: 222507 DOFs),
 # embedded in the TE-1 beam (10 B4 elements) and tied to it by Lagrange multipliers. A Taylor beam
 # keeps all 279 FE DOFs: the removed part only leaves the section integrals.

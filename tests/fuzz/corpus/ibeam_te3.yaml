@@ -1,4 +1,4 @@
-# The seed-like I-beam of DESIGN.md §8 (after Enea et al., AIDAA 2021), FE only, TE-3 expansion.
+# The seed-like I-beam (docs/seed_ibeam.md) (after Enea et al., AIDAA 2021), FE only, TE-3 expansion.
 # Units: mm, N, MPa. Cantilever y ∈ [0, 1000] clamped at y = 0; flanges 41 × 3, web 3 thick,
 # height 47 (area 369); 30 N in −z spread over the free-end patch x ∈ [16.5, 20.5], z ∈ [20.5, 23.5]
 # (the seed used a point force at B, whose 3D displacement is singular). With 10 B4 elements

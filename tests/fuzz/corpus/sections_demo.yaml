@@ -3,7 +3,7 @@
 # Units: mm. `peribeam describe i_section` (etc.) lists every parameter.
 title: cross-section gallery
 sections:
-  # The seed-like I-beam of DESIGN.md §8: L9, 5 + 5 + 4 cells, 87 nodes, area 369.
+  # The seed-like I-beam (docs/seed_ibeam.md): L9, 5 + 5 + 4 cells, 87 nodes, area 369.
   ibeam: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47,
           mesh: {element: L9, divisions: {flange: [2, 1, 2], flange_thickness: 1, web: 4}}}
   square: {type: rectangle, width: 100, height: 100, mesh: {element: L9, divisions: {x: 4, z: 4}}}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Converged 3D solid reference for the seed-like I-beam (DESIGN.md section 8).
+"""Converged 3D solid reference for the seed-like I-beam (docs/seed_ibeam.md).
 
 CalculiX (ccx) with C3D20 elements (20-node serendipity hexahedra) on a
 structured mesh made by the gmsh command line (.geo: the I-section split into
@@ -34,7 +34,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 # ----------------------------------------------------------------------------
-# Problem (DESIGN.md section 8)
+# Problem (docs/seed_ibeam.md)
 # ----------------------------------------------------------------------------
 L = 1000.0
 E = 75000.0
@@ -839,7 +839,7 @@ def summarize(rows, checks, ystudy, tol, json_path, element, quarter, y_level, m
     fin = rows[-1]
     ref = {
         "problem": {
-            "description": "seed-like I-beam cantilever, DESIGN.md section 8",
+            "description": "seed-like I-beam cantilever, docs/seed_ibeam.md",
             "units": "mm, N, MPa",
             "length": L, "clamp": "all displacements zero on y = 0",
             "section": {"flanges": "x in [-20.5, 20.5], z in +-[20.5, 23.5]",

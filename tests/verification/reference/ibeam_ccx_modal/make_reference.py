@@ -16,7 +16,7 @@ Units: mm, N, MPa, s, mass in tonnes (density 2.7e-9 t/mm^3): frequencies in Hz.
 
     python3 make_reference.py                    # default ladder, writes reference.json
     python3 make_reference.py --levels 1 2       # other levels (no json unless --json)
-    python3 make_reference.py --modes 12         # eigenvalues per symmetry class
+    python3 make_reference.py --modes 20         # eigenvalues per symmetry class (default 12)
     python3 make_reference.py --reanalyze reference.json   # summaries only, no solves
 
 Never run from ctest: the default ladder takes about an hour on one core.
@@ -497,7 +497,8 @@ def summarize(rows, n_report, tol):
              "beam_fraction": md["beam_fraction"],
              "effective_mass_direction": md["effective_mass_direction"],
              "effective_mass_fraction": md["effective_mass_fraction"]}
-        if len(fs) >= 3 and all(fs[-3:]):
+        lv = [r["level"] for r in rows[-3:]]
+        if len(fs) >= 3 and all(fs[-3:]) and lv[0] < lv[1] < lv[2]:
             h = [1.0 / r["level"] for r in rows[-3:]]
             rr = S.richardson(h, fs[-3:])
             r21 = rows[-1]["level"] / rows[-2]["level"]
@@ -519,10 +520,10 @@ def summarize(rows, n_report, tol):
                 b["uncertainty_Hz"] = abs(fs[-1] - fs[-2])
                 b["method"] = "finest level (no monotone convergence: %s)" % rr.get(
                     "note", "order %.3g" % rr.get("order", float("nan")))
-        else:
+        else:   # fewer than three levels (or not a refinement sequence, e.g. a y study)
             b["best_Hz"] = fs[-1]
             b["uncertainty_Hz"] = abs(fs[-1] - fs[-2]) if len(fs) >= 2 and fs[-2] else None
-            b["method"] = "finest level"
+            b["method"] = "last level"
         table.append(ent)
         best.append(b)
     return table, best, ok
@@ -540,7 +541,7 @@ def print_summary(rows, table, best, ok, n_report, tol):
     print("\nfull-beam modes (complete up to %.6g Hz at the finest level; '-': beam modes "
           "above that limit, full-beam number unknown):" % rows[-1]["complete_below_Hz"])
     hdr = "%4s %-14s %3s %-4s" % ("mode", "family", "n", "cls") + "".join(
-        " %12s" % ("L%g Hz" % r["level"]) for r in rows) + " %10s %8s %13s %10s" % (
+        " %12s" % ("L%g/y%g Hz" % (r["level"], r["y_level"])) for r in rows) + " %10s %8s %13s %10s" % (
         "rel.chg", "p_obs", "best Hz", "+-")
     print(hdr)
     print("-" * len(hdr))
@@ -721,7 +722,7 @@ def main():
     meta = {"software": software(), "machine": S.machine(),
             "total_wall_seconds": round(time.perf_counter() - t0, 1),
             "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
-            "command": "python3 make_reference.py " + " ".join(sys.argv[1:]),
+            "command": " ".join(["python3 make_reference.py"] + sys.argv[1:]),
             "full_model_checks": checks}
     print("total wall time %.1f s" % meta["total_wall_seconds"])
     if json_path:
