@@ -5,7 +5,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build peribeam demo run test bench clean seed-table asan fuzz benchmarks format-check
+.PHONY: all deps configure build peribeam demo run test bench clean seed-table asan fuzz benchmarks format-check format
 
 all: build
 
@@ -72,3 +72,9 @@ benchmarks: peribeam
 	@for l in $(BENCH_LADDERS); do \
 	  nice -n 19 $(BUILD)/tools/peribeam bench share/bench/$$l.yaml -o $(BENCH_OUT)/$$l $(BENCH_FLAGS) || exit $$?; done
 	python3 tools/scripts/bench_doc.py docs/benchmarks.md $(BENCH_OUT) $(BENCH_LADDERS)
+
+# Formatting (.clang-format, clang-format 14): check names the files that need it, format fixes them.
+format-check:
+	@tools/scripts/check_format.sh
+format:
+	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

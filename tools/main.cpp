@@ -172,10 +172,12 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   const double parse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (check_only) {
     if (a.verbosity > 0)
-      std::printf("%s: ok (%zu materials, %zu sections, %zu bodies, %zu couplings, %zu constraints, %zu loads, %zu probes, %zu outputs)\n",
-                  file.string().c_str(), scene->materials.size(), scene->sections.size(), scene->bodies.size(),
-                  scene->couplings.size(), scene->constraints.size(), scene->loads.size(), scene->probes.size(),
-                  scene->outputs.size());
+      std::printf(
+          "%s: ok (%zu materials, %zu sections, %zu bodies, %zu couplings, %zu constraints, %zu loads, %zu probes, "
+          "%zu outputs; analysis %s, solver %s)\n",
+          file.string().c_str(), scene->materials.size(), scene->sections.size(), scene->bodies.size(),
+          scene->couplings.size(), scene->constraints.size(), scene->loads.size(), scene->probes.size(),
+          scene->outputs.size(), scene->analysis.type.c_str(), scene->solver.type.c_str());
     return 0;
   }
   peribeam::RunOptions opts;

@@ -88,6 +88,9 @@ class Modal : public Analysis {
 
   void run(Run& run) const override {
     run.build();
+    if (!run.scene().loads.empty())
+      run.warn("modal analysis: the scene's " + std::to_string(run.scene().loads.size()) +
+               " load(s) play no part in the natural modes");
     run.constrain();
     try {
       run.assemble(false, true);

@@ -23,6 +23,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 import yaml
 
@@ -113,8 +114,9 @@ def main():
     baseline = json.loads(pathlib.Path(a.file).read_text()) if existing else {}
     recorded, problems = dict(baseline), []  # record adds to (or replaces cases of) an existing file
     for k, (case, scene, overrides, _) in enumerate(selected):
-        print(f"[{k + 1}/{len(selected)}] {case}", file=sys.stderr, flush=True)
+        t0 = time.monotonic()
         got = run_case(a.peribeam, scene, overrides)
+        print(f"[{k + 1}/{len(selected)}] {case} ({time.monotonic() - t0:.1f} s)", file=sys.stderr, flush=True)
         if a.mode == "record":
             recorded[case] = got
             pathlib.Path(a.file).write_text(json.dumps(recorded, indent=1, sort_keys=True) + "\n")

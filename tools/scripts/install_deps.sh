@@ -10,6 +10,7 @@ packages=(
   libvtk9-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri
+  clang-format python3 python3-yaml
 )
 # Optional extras (the CalculiX references): PERIBEAM_EXTRA_PACKAGES="calculix-ccx".
 if [[ -n "${PERIBEAM_EXTRA_PACKAGES:-}" ]]; then
