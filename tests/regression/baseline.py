@@ -7,9 +7,10 @@
 Each case is one `peribeam run` of a scene of share/scenes/ (outputs switched off: figures do not
 change numbers) or of one model of a ladder of share/bench/ (its scene and --set overrides). From
 results.json it keeps what a refactoring must not change: DOF counts, solver statistics (name,
-constraint method, unknowns, stored nonzeros, iterations, factor size and flops) and every probe's
-displacement (`record` adds to an existing file). `check` compares a new run against the recorded one: integers exactly, displacements
-to 1e-12 relative to the largest component of the probe, and lists every difference.
+constraint method, unknowns, stored nonzeros, iterations, factor size and flops), every probe's
+displacement and a modal run's frequencies (`record` adds to an existing file). `check` compares a new run against the recorded one: integers exactly, displacements
+to 1e-12 relative to the largest component of the probe, frequencies to 1e-12 relative, and lists
+every difference.
 
 Runs use one thread (OMP_NUM_THREADS=1, OPENBLAS_NUM_THREADS=1): parallel assembly adds element
 contributions in a scheduling-dependent order, which moves the last bits of K and so of u; one
@@ -57,6 +58,8 @@ def facts(results):
     f["bodies"] = {name: b["dofs"] for name, b in results["bodies"].items()}
     f["couplings"] = [c["constraints"] for c in results["couplings"]]
     f["probes"] = {name: p["displacement"] for name, p in results["probes"].items()}
+    if "modal" in results:
+        f["frequencies"] = [m["frequency_hz"] for m in results["modal"]["modes"]]
     return f
 
 
@@ -87,6 +90,11 @@ def compare(case, want, got):
     fw, fg = want["solver"]["factor_flops"], got["solver"]["factor_flops"]
     if abs(fw - fg) > 1e-12 * max(abs(fw), 1.0):
         problems.append(f"{case}: solver.factor_flops {fw} -> {fg}")
+    for k, (fw, fg) in enumerate(zip(want.get("frequencies", []), got.get("frequencies", []))):
+        if abs(fw - fg) > 1e-12 * abs(fw):
+            problems.append(f"{case}: frequency {k + 1} {fw!r} -> {fg!r}")
+    if len(want.get("frequencies", [])) != len(got.get("frequencies", [])):
+        problems.append(f"{case}: {len(want.get('frequencies', []))} -> {len(got.get('frequencies', []))} frequencies")
     for name, u in want["probes"].items():
         v = got["probes"].get(name)
         if v is None:
