@@ -1,7 +1,10 @@
 #pragma once
 /// Kernels of linearized, static ordinary state-based peridynamics (DESIGN.md §5.2) as free functions
 /// over arrays: neighbour search, pre-cracks, weighted volumes, surface-correction factors, the
-/// family stiffness and the internal force. No scene, registry or file in here.
+/// family stiffness and the internal force. No scene, registry or file in here. One .cpp per job:
+/// pd_families.cpp (families, pre-cracks, bond components), pd_corrections.cpp (surface
+/// corrections), pd_energy.cpp (influence, weighted volumes, energy, strain, dilatation,
+/// stiffness) and pd_force_flux.cpp (internal force, force across a plane).
 #include <array>
 #include <cstdint>
 #include <span>
