@@ -4,14 +4,6 @@
 
 namespace peribeam {
 
-std::shared_ptr<Schema> region_schema(const std::string& what) {
-  auto s = std::make_shared<Schema>(what == "particles" ? schema_of<RegionOptions<Selected::particles>>()
-                                                        : schema_of<RegionOptions<Selected::nodes>>());
-  return s;
-}
-
-Region region_from(const ParamSet& at) { return read_options<RegionOptions<Selected::nodes>>(at).region(); }
-
 std::string region_text(const std::optional<Interval>& x, const std::optional<Interval>& y,
                         const std::optional<Interval>& z) {
   std::ostringstream o;

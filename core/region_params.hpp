@@ -46,10 +46,4 @@ struct RegionOptions {
   std::string text() const { return region_text(x, y, z); }
 };
 
-/// Schema of an `at:` map for types not yet declared with options structs (osb_pd's loads).
-std::shared_ptr<Schema> region_schema(const std::string& what);
-/// The box a validated `at:` map describes.
-Region region_from(const ParamSet& at);
-
-
 }  // namespace peribeam

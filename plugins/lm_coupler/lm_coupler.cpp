@@ -4,6 +4,7 @@
 
 #include "core/build_context.hpp"
 #include "core/error.hpp"
+#include "core/options.hpp"
 #include "core/particle_set.hpp"
 
 namespace peribeam::lm_coupler {
@@ -54,29 +55,41 @@ void LagrangeMultiplierCoupling::describe(nlohmann::json& out, const std::vector
   out["interface_particles_above_mid_y"] = n_above;
 }
 
+namespace {
+
+/// `lagrange_multiplier`: the FE body and the particle body it ties, and the interface tolerance.
+struct LagrangeMultiplierOptions {
+  std::vector<std::string> bodies;
+  double tolerance = 1e-6;
+  template <class F>
+  void fields(F& f) {
+    f.references("bodies", bodies, "body", "[FE body, particle body]: the beam, then the PD subdomain")
+        .items(2, 2)
+        .require();
+    f("tolerance", tolerance, "particles within this distance of the FE material join the interface")
+        .with_unit("length")
+        .in_range(0.0, std::nullopt);
+  }
+};
+
+}  // namespace
+
 void register_plugin(Registry& reg) {
-  Schema s;
-  auto& b = s.required("bodies", ParamType::references, "[FE body, particle body]: the beam, then the PD subdomain");
-  b.ref_kind = "body";
-  b.items(2, 2);
-  s.optional("tolerance", ParamType::real, 1e-6, "particles within this distance of the FE material join the interface")
-      .with_unit("length")
-      .in_range(0.0, std::nullopt);
-  reg.add_type<Coupling>(Kind::coupling, "lagrange_multiplier",
-                         "ties the particles of a PD body that lie in an FE body's material to its displacement field",
-                         s, [](const ParamSet& p, BuildContext& ctx) {
-                           const auto& names = p.strings("bodies");
-                           Body* fe = ctx.find_body(names[0]);
-                           Body* pd = ctx.find_body(names[1]);
-                           if (!fe || !pd) p.fail("bodies", "unknown body");
-                           if (fe == pd) p.fail("bodies", "a body cannot be coupled to itself");
-                           try {
-                             return std::make_shared<LagrangeMultiplierCoupling>(*fe, *pd, p.real("tolerance"));
-                           } catch (const InputError& e) {
-                             if (!e.where().file.empty()) throw;
-                             p.fail("bodies", e.message());
-                           }
-                         });
+  add_options<Coupling, LagrangeMultiplierOptions>(
+      reg, Kind::coupling, "lagrange_multiplier",
+      "ties the particles of a PD body that lie in an FE body's material to its displacement field",
+      [](const LagrangeMultiplierOptions& o, const ParamSet& p, BuildContext& ctx) {
+        Body* fe = ctx.find_body(o.bodies[0]);
+        Body* pd = ctx.find_body(o.bodies[1]);
+        if (!fe || !pd) p.fail("bodies", "unknown body");
+        if (fe == pd) p.fail("bodies", "a body cannot be coupled to itself");
+        try {
+          return std::make_shared<LagrangeMultiplierCoupling>(*fe, *pd, o.tolerance);
+        } catch (const InputError& e) {
+          if (!e.where().file.empty()) throw;
+          p.fail("bodies", e.message());
+        }
+      });
 }
 
 }  // namespace peribeam::lm_coupler

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <sstream>
+#include <variant>
 
 #include "core/build_context.hpp"
 #include "core/model.hpp"
+#include "core/options.hpp"
 #include "core/particle_set.hpp"
 #include "core/region_params.hpp"
 #include "plugins/osb_pd/pd_body.hpp"
@@ -16,111 +18,232 @@ namespace {
 using pd::PdBody;
 using pd::PdOptions;
 
-std::vector<Vec3> triples(const ParamSet& p, const std::string& key) {
-  const auto& v = p.reals(key);
-  if (v.size() % 3 != 0) p.fail(key, "'" + key + "' lists points as x1, y1, z1, x2, ...: its length must be a multiple of 3");
+Vec3 vec3(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+
+/// A required variant refuses a map without `type`: SchemaBuilder gives a variant the type of the
+/// alternative the member holds as its default, which a required parameter must not have.
+ParamSpec& no_default_type(ParamSpec& s) {
+  s.variant_default.clear();
+  return s;
+}
+
+/// `region: {type: box}`: the closed box [min, max].
+struct BoxRegion {
+  static constexpr const char* type = "box";
+  std::array<double, 3> min{}, max{};
+  template <class F>
+  void fields(F& f) {
+    f("min", min, "lower corner").with_unit("length").require();
+    f("max", max, "upper corner").with_unit("length").require();
+  }
+};
+
+/// `region: {type: extruded_section}`: a meshed section's footprint swept along y.
+struct ExtrudedSectionRegion {
+  static constexpr const char* type = "extruded_section";
+  std::string section;
+  std::vector<std::string> parts;
+  double from = 0, to = 0;
+  template <class F>
+  void fields(F& f) {
+    f.reference("section", section, "section", "meshed section whose cells give the (x, z) footprint").require();
+    f("parts", parts, "parts or groups of the section to fill; empty = all");
+    f("from", from, "lowest y of the extrusion").with_unit("length").require();
+    f("to", to, "highest y of the extrusion").with_unit("length").require();
+  }
+};
+
+/// `region: {type: surface_file}`: the inside of a closed triangle surface.
+struct SurfaceFileRegion {
+  static constexpr const char* type = "surface_file";
+  std::string file;
+  template <class F>
+  void fields(F& f) {
+    f("file", file,
+      "closed, outward-oriented triangle surface (.stl ascii/binary, .off, .obj), relative to the scene file")
+        .require();
+  }
+};
+
+/// What a pre-crack's `type` names.
+enum class CrackShape { plane_patch, triangles };
+
+/// One item of `cracks`.
+struct CrackOptions {
+  CrackShape type = CrackShape::plane_patch;
+  std::optional<std::vector<double>> vertices;
+  std::optional<std::string> file;
+  template <class F>
+  void fields(F& f) {
+    f.choice("type", type, {{"plane_patch", CrackShape::plane_patch}, {"triangles", CrackShape::triangles}},
+             "plane_patch (a planar polygon) or triangles (a triangle set)")
+        .require();
+    f("vertices", vertices,
+      "plane_patch: polygon vertices in order; triangles: 3 points per triangle; as x1, y1, z1, x2, ...")
+        .with_unit("length");
+    f("file", file, "triangles: a triangle file (.stl, .off, .obj), relative to the scene file");
+  }
+};
+
+/// The surface-effect correction a body asks for.
+enum class SurfaceCorrection { none, energy, affine };
+
+/// `osb_pd` (and, with bond_based, `bond_pd`): a peridynamic body on a particle grid.
+struct OsbPdOptions {
+  std::string material;
+  double spacing = 0;
+  std::optional<double> horizon;
+  double horizon_factor = 3.0;
+  pd::Influence influence = pd::Influence::one;
+  bool partial_volumes = false;
+  SurfaceCorrection surface_correction = SurfaceCorrection::none;
+  std::optional<std::array<double, 3>> origin;
+  std::variant<BoxRegion, ExtrudedSectionRegion, SurfaceFileRegion> region;
+  std::vector<CrackOptions> cracks;
+  bool bond_based = false;  ///< bond_pd: no dilatation, ν = 1/4 (not a parameter)
+  template <class F>
+  void fields(F& f) {
+    f.reference("material", material, "material",
+                bond_based ? "isotropic material; bond-based PD requires ν = 1/4" : "isotropic material (E, ν)")
+        .require();
+    f("spacing", spacing, "grid spacing Δx; every particle has volume Δx³").with_unit("length").positive().require();
+    f("horizon", horizon, "horizon δ (absolute); when absent δ = horizon_factor·Δx").with_unit("length").positive();
+    f("horizon_factor", horizon_factor, "δ/Δx, used when 'horizon' is absent (must be >= 1)").positive();
+    f.choice("influence", influence,
+             {{"one", pd::Influence::one},
+              {"inverse_distance", pd::Influence::inverse_distance},
+              {"gaussian", pd::Influence::gaussian}},
+             "influence function ω(r): one (ω = 1), inverse_distance (ω = δ/r), gaussian (ω = exp(−r²/δ²))");
+    f("partial_volumes", partial_volumes,
+      "partial-volume factors β: the family reaches δ + Δx/2 and β falls linearly from 1 at δ − Δx/2 to 0");
+    f.choice("surface_correction", surface_correction,
+             {{"none", SurfaceCorrection::none},
+              {"energy", SurfaceCorrection::energy},
+              {"affine", SurfaceCorrection::affine}},
+             "surface-effect correction: none; energy (directional factors that restore the bulk dilatation and "
+             "deviatoric energy of uniaxial strain at every particle); or affine (families that miss bonds take the "
+             "continuum energy of their least-squares strain plus the OSB penalty on the non-affine rest: exact for "
+             "every affine field, identical to OSB for complete families). Reported in results.json");
+    f("origin", origin,
+      "one grid point (particles sit at origin + Δx·(i, j, k)); absent = the region's lower bounding-box corner + "
+      "Δx/2, i.e. particles at cell centres")
+        .with_unit("length");
+    no_default_type(f("region", region,
+                      "where the particles are (closed rule: grid points on the boundary are kept): box, "
+                      "extruded_section or surface_file")
+                        .require());
+    f("cracks", cracks,
+      "pre-cracks: bonds whose segment crosses one are removed before anything else (a bond ending exactly on the "
+      "crack surface is kept)");
+  }
+};
+/// `bond_pd`: the parameters of osb_pd; only the material's doc differs.
+struct BondPdOptions : OsbPdOptions {
+  BondPdOptions() { bond_based = true; }
+};
+
+/// Points x1, y1, z1, x2, ... of parameter `key` of c.
+std::vector<Vec3> triples(const std::vector<double>& v, const ParamSet& c, const std::string& key) {
+  if (v.size() % 3 != 0) c.fail(key, "'" + key + "' lists points as x1, y1, z1, x2, ...: its length must be a multiple of 3");
   std::vector<Vec3> out;
   for (std::size_t k = 0; k < v.size(); k += 3) out.emplace_back(v[k], v[k + 1], v[k + 2]);
   return out;
 }
 
-ParticleGrid make_grid(const ParamSet& p, BuildContext& ctx) {
+ParticleGrid make_grid(const OsbPdOptions& o, const ParamSet& p, BuildContext& ctx) {
   GridSpec spec;
-  spec.spacing = p.real("spacing");
-  if (p.has("origin")) {
-    auto o = p.vec3("origin");
-    spec.origin = Vec3(o[0], o[1], o[2]);
-  }
+  spec.spacing = o.spacing;
+  if (o.origin) spec.origin = vec3(*o.origin);
   const ParamSet& r = p.object("region");
-  if (r.type == "box") {
-    auto a = r.vec3("min"), b = r.vec3("max");
+  if (const auto* box = std::get_if<BoxRegion>(&o.region)) {
     for (int k = 0; k < 3; ++k)
-      if (b[k] < a[k]) r.fail("max", "'max' must not be below 'min' on any axis");
-    return grid_in_box(spec, Vec3(a[0], a[1], a[2]), Vec3(b[0], b[1], b[2]));
+      if (box->max[k] < box->min[k]) r.fail("max", "'max' must not be below 'min' on any axis");
+    return grid_in_box(spec, vec3(box->min), vec3(box->max));
   }
-  if (r.type == "extruded_section") {
+  if (const auto* ext = std::get_if<ExtrudedSectionRegion>(&o.region)) {
     auto section = ctx.section<MeshedSection>(r, "section", "meshed section");
     std::vector<int> parts;
-    for (const auto& name : r.strings("parts")) {
+    for (const auto& name : ext->parts) {
       auto ids = section->mesh.parts_named(name);
       if (ids.empty()) {
         std::string all;
         for (const auto& n : section->mesh.part_names) all += (all.empty() ? "" : ", ") + n;
-        r.fail("parts", "section '" + r.string("section") + "' has no part or group '" + name + "' (parts: " + all + ")");
+        r.fail("parts", "section '" + ext->section + "' has no part or group '" + name + "' (parts: " + all + ")");
       }
       parts.insert(parts.end(), ids.begin(), ids.end());
     }
-    if (r.real("to") < r.real("from")) r.fail("to", "'to' must not be below 'from'");
-    return grid_in_extruded_section(spec, section->mesh, parts, r.real("from"), r.real("to"));
+    if (ext->to < ext->from) r.fail("to", "'to' must not be below 'from'");
+    return grid_in_extruded_section(spec, section->mesh, parts, ext->from, ext->to);
   }
-  // surface_file
-  std::filesystem::path file = r.string("file");
+  const std::string& name = std::get<SurfaceFileRegion>(o.region).file;
+  std::filesystem::path file = name;
   if (file.is_relative()) file = ctx.scene_dir / file;
   try {
     TriangleSurface s = read_triangle_surface(file);
-    return grid_in_surface(spec, s, "surface file '" + r.string("file") + "'");
+    return grid_in_surface(spec, s, "surface file '" + name + "'");
   } catch (const InputError& e) {
     r.fail("file", e.message());
   }
 }
 
-std::vector<pd::Crack> make_cracks(const ParamSet& p, const std::filesystem::path& scene_dir) {
+std::vector<pd::Crack> make_cracks(const OsbPdOptions& o, const ParamSet& p, const std::filesystem::path& scene_dir) {
   std::vector<pd::Crack> out;
-  std::size_t k = 0;
-  for (const auto& c : p.objects("cracks")) {
-    const std::string label = "crack " + std::to_string(k++);
-    if (c->string("type") == "plane_patch") {
-      if (!c->has("vertices")) c->fail("", label + ": a plane_patch needs 'vertices' (x1, y1, z1, x2, ...)");
+  const auto& given = p.objects("cracks");
+  for (std::size_t k = 0; k < o.cracks.size(); ++k) {
+    const CrackOptions& co = o.cracks[k];
+    const ParamSet& c = *given[k];
+    const std::string label = "crack " + std::to_string(k);
+    if (co.type == CrackShape::plane_patch) {
+      if (!co.vertices) c.fail("", label + ": a plane_patch needs 'vertices' (x1, y1, z1, x2, ...)");
       try {
-        out.push_back(pd::polygon_crack(triples(*c, "vertices"), label));
+        out.push_back(pd::polygon_crack(triples(*co.vertices, c, "vertices"), label));
       } catch (const std::invalid_argument& e) {
-        c->fail("vertices", e.what());
+        c.fail("vertices", e.what());
       }
     } else {
       pd::Crack cr;
       cr.label = label;
-      if (c->has("file")) {
-        std::filesystem::path file = c->string("file");
+      if (co.file) {
+        std::filesystem::path file = *co.file;
         if (file.is_relative()) file = scene_dir / file;
         TriangleSurface s;
         try {
           s = read_triangle_surface(file);
         } catch (const InputError& e) {
-          c->fail("file", e.message());
+          c.fail("file", e.message());
         }
         for (const auto& t : s.triangles) cr.triangles.push_back({s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]]});
       }
-      if (c->has("vertices")) {
-        auto v = triples(*c, "vertices");
-        if (v.size() % 3 != 0) c->fail("vertices", label + ": triangles need 3 points each (9 numbers per triangle)");
+      if (co.vertices) {
+        auto v = triples(*co.vertices, c, "vertices");
+        if (v.size() % 3 != 0) c.fail("vertices", label + ": triangles need 3 points each (9 numbers per triangle)");
         for (std::size_t t = 0; t < v.size(); t += 3) cr.triangles.push_back({v[t], v[t + 1], v[t + 2]});
       }
-      if (cr.triangles.empty()) c->fail("", label + ": a triangles crack needs 'file' or 'vertices'");
+      if (cr.triangles.empty()) c.fail("", label + ": a triangles crack needs 'file' or 'vertices'");
       out.push_back(std::move(cr));
     }
   }
   return out;
 }
 
-std::shared_ptr<PdBody> make_body(const ParamSet& p, BuildContext& ctx, bool bond_based) {
+std::shared_ptr<PdBody> make_body(const OsbPdOptions& opt, const ParamSet& p, BuildContext& ctx) {
   const Material& mat = ctx.material(p, "material");
   PdOptions o;
   o.youngs_modulus = mat.youngs_modulus();
   o.poisson_ratio = mat.poisson_ratio();
   o.density = mat.density();
   o.material = mat.name();
-  const double dx = p.real("spacing");
+  const double dx = opt.spacing;
   const bool factor_given = p.defaulted.count("horizon_factor") && !p.defaulted.at("horizon_factor");
-  if (p.has("horizon") && factor_given) p.fail("horizon_factor", "give either 'horizon' or 'horizon_factor', not both");
-  o.horizon = p.has("horizon") ? p.real("horizon") : p.real("horizon_factor") * dx;
-  const std::string infl = p.string("influence");
-  o.influence = infl == "one" ? pd::Influence::one : infl == "inverse_distance" ? pd::Influence::inverse_distance : pd::Influence::gaussian;
-  o.partial_volumes = p.boolean("partial_volumes");
-  o.surface_correction = p.string("surface_correction") == "energy";
-  o.affine_correction = p.string("surface_correction") == "affine";
-  o.bond_based = bond_based;
-  o.cracks = make_cracks(p, ctx.scene_dir);
-  const std::string key = p.has("horizon") ? "horizon" : "horizon_factor";
+  if (opt.horizon && factor_given) p.fail("horizon_factor", "give either 'horizon' or 'horizon_factor', not both");
+  o.horizon = opt.horizon ? *opt.horizon : opt.horizon_factor * dx;
+  o.influence = opt.influence;
+  o.partial_volumes = opt.partial_volumes;
+  o.surface_correction = opt.surface_correction == SurfaceCorrection::energy;
+  o.affine_correction = opt.surface_correction == SurfaceCorrection::affine;
+  o.bond_based = opt.bond_based;
+  o.cracks = make_cracks(opt, p, ctx.scene_dir);
+  const std::string key = opt.horizon ? "horizon" : "horizon_factor";
   // Without partial volumes a horizon below √2·Δx keeps only the 6 face neighbours: axial bonds
   // carry no shear, so every shear mode is a mechanism and the factorization would fail far from
   // the cause. Refuse it here; with partial volumes the diagonal neighbours join (weakly): warn.
@@ -132,93 +255,53 @@ std::shared_ptr<PdBody> make_body(const ParamSet& p, BuildContext& ctx, bool bon
     ctx.warnings.push_back("PD body '" + p.name + "' (" + p.location(key).str() + "): δ = " + std::to_string(o.horizon / dx) +
                            "·Δx < 2Δx: the family is so small that the lattice error of the moduli is tens of percent "
                            "(typical δ = 3Δx)");
-  ParticleGrid grid = make_grid(p, ctx);
+  ParticleGrid grid = make_grid(opt, p, ctx);
   try {
     return std::make_shared<PdBody>(p.name, std::move(grid), std::move(o));
   } catch (const pd::PdInputError& e) {
     std::string key = e.key();
-    if (key == "horizon" && !p.has("horizon")) key = "horizon_factor";
+    if (key == "horizon" && !opt.horizon) key = "horizon_factor";
     p.fail(key, e.message());
   }
 }
 
-Schema body_schema(bool bond_based) {
-  Schema s;
-  s.required("material", ParamType::reference,
-             bond_based ? "isotropic material; bond-based PD requires ν = 1/4" : "isotropic material (E, ν)")
-      .ref_kind = "material";
-  s.required("spacing", ParamType::real, "grid spacing Δx; every particle has volume Δx³").with_unit("length").positive();
-  s.add("horizon", ParamType::real, "horizon δ (absolute); when absent δ = horizon_factor·Δx").with_unit("length").positive();
-  s.optional("horizon_factor", ParamType::real, 3.0, "δ/Δx, used when 'horizon' is absent (must be >= 1)").positive();
-  s.optional("influence", ParamType::choice, std::string("one"),
-             "influence function ω(r): one (ω = 1), inverse_distance (ω = δ/r), gaussian (ω = exp(−r²/δ²))")
-      .choices = {"one", "inverse_distance", "gaussian"};
-  s.optional("partial_volumes", ParamType::boolean, false,
-             "partial-volume factors β: the family reaches δ + Δx/2 and β falls linearly from 1 at δ − Δx/2 to 0");
-  s.optional("surface_correction", ParamType::choice, std::string("none"),
-             "surface-effect correction: none; energy (directional factors that restore the bulk dilatation and "
-             "deviatoric energy of uniaxial strain at every particle); or affine (families that miss bonds take the "
-             "continuum energy of their least-squares strain plus the OSB penalty on the non-affine rest: exact for "
-             "every affine field, identical to OSB for complete families). Reported in results.json")
-      .choices = {"none", "energy", "affine"};
-  s.add("origin", ParamType::vec3, "one grid point (particles sit at origin + Δx·(i, j, k)); absent = the region's lower "
-                                    "bounding-box corner + Δx/2, i.e. particles at cell centres")
-      .with_unit("length");
-  auto& region = s.add("region", ParamType::variant,
-                       "where the particles are (closed rule: grid points on the boundary are kept): box, "
-                       "extruded_section or surface_file");
-  region.required = true;
-  {
-    auto b = std::make_shared<Schema>();
-    b->required("min", ParamType::vec3, "lower corner").with_unit("length");
-    b->required("max", ParamType::vec3, "upper corner").with_unit("length");
-    region.variants["box"] = b;
+/// `body_force` (and, with total, `distributed_force`): forces on the particles of a region.
+struct BodyForceOptions {
+  std::string body;
+  RegionOptions<Selected::particles> at;
+  std::array<double, 3> force{};
+  bool total = false;  ///< distributed_force: `force` is the total, spread by volume (not a parameter)
+  template <class F>
+  void fields(F& f) {
+    f.reference("body", body, "body", "PD body the load acts on").require();
+    f("at", at, "particles with x, y, z in the given values or ranges").require();
+    if (total)
+      f("total_force", force, "total force, spread over the selected particles in proportion to their volumes")
+          .with_unit("force")
+          .require();
+    else
+      f("force_density", force, "force per unit volume b; particle p receives b·V_p").with_unit("force/length³").require();
   }
-  {
-    auto e = std::make_shared<Schema>();
-    e->required("section", ParamType::reference, "meshed section whose cells give the (x, z) footprint").ref_kind = "section";
-    e->optional("parts", ParamType::strings, std::vector<std::string>{}, "parts or groups of the section to fill; empty = all");
-    e->required("from", ParamType::real, "lowest y of the extrusion").with_unit("length");
-    e->required("to", ParamType::real, "highest y of the extrusion").with_unit("length");
-    region.variants["extruded_section"] = e;
-  }
-  {
-    auto f = std::make_shared<Schema>();
-    f->required("file", ParamType::string, "closed, outward-oriented triangle surface (.stl ascii/binary, .off, .obj), "
-                                           "relative to the scene file");
-    region.variants["surface_file"] = f;
-  }
-  auto& cracks = s.optional("cracks", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                            "pre-cracks: bonds whose segment crosses one are removed before anything else (a bond "
-                            "ending exactly on the crack surface is kept)");
-  {
-    auto c = std::make_shared<Schema>();
-    c->required("type", ParamType::choice, "plane_patch (a planar polygon) or triangles (a triangle set)").choices = {
-        "plane_patch", "triangles"};
-    c->add("vertices", ParamType::reals,
-           "plane_patch: polygon vertices in order; triangles: 3 points per triangle; as x1, y1, z1, x2, ...")
-        .with_unit("length");
-    c->add("file", ParamType::string, "triangles: a triangle file (.stl, .off, .obj), relative to the scene file");
-    cracks.nested = c;
-  }
-  return s;
-}
+};
+/// `distributed_force`: body_force with a total force instead of a density.
+struct DistributedForceOptions : BodyForceOptions {
+  DistributedForceOptions() { total = true; }
+};
 
 /// Forces on the particles of a region: f_p = w_p·F with w_p ∝ V_p (distributed) or f_p = b·V_p (body force).
 class ParticleLoad : public Load {
  public:
-  ParticleLoad(const ParamSet& p, BuildContext& ctx, bool total) : body_(&ctx.body(p, "body")) {
+  ParticleLoad(const BodyForceOptions& o, const ParamSet& p, BuildContext& ctx) : body_(&ctx.body(p, "body")) {
     const auto* ps = dynamic_cast<const ParticleSet*>(body_);
     if (!ps) p.fail("body", "body '" + body_->name() + "' has no particles (this load acts on PD bodies)");
-    const auto ids = ps->particles_in(region_from(p.object("at")), 1e-9 * ps->particle_spacing());
+    const auto ids = ps->particles_in(o.at.region(), 1e-9 * ps->particle_spacing());
     if (ids.empty()) p.fail("at", "the region selects no particle of body '" + body_->name() + "'");
     const auto v = ps->particle_volumes();
     double vol = 0;
     for (std::size_t i : ids) vol += v[i];
-    auto f = p.vec3(total ? "total_force" : "force_density");
-    const Vec3 fv(f[0], f[1], f[2]);
-    for (std::size_t i : ids) forces_.emplace_back(i, total ? Vec3(fv * (v[i] / vol)) : Vec3(fv * v[i]));
-    resultant_ = total ? fv : Vec3(fv * vol);
+    const Vec3 fv = vec3(o.force);
+    for (std::size_t i : ids) forces_.emplace_back(i, o.total ? Vec3(fv * (v[i] / vol)) : Vec3(fv * v[i]));
+    resultant_ = o.total ? fv : Vec3(fv * vol);
   }
   void apply(ForceSink& sink) const override {
     for (const auto& [i, f] : forces_)
@@ -232,35 +315,25 @@ class ParticleLoad : public Load {
   Vec3 resultant_ = Vec3::Zero();
 };
 
-Schema load_schema(bool total) {
-  Schema s;
-  s.required("body", ParamType::reference, "PD body the load acts on").ref_kind = "body";
-  auto& at = s.add("at", ParamType::object, "particles with x, y, z in the given values or ranges");
-  at.nested = region_schema("particles");
-  at.required = true;
-  if (total)
-    s.required("total_force", ParamType::vec3, "total force, spread over the selected particles in proportion to their volumes")
-        .with_unit("force");
-  else
-    s.required("force_density", ParamType::vec3, "force per unit volume b; particle p receives b·V_p").with_unit("force/length³");
-  return s;
-}
-
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  reg.add_type<Body>(Kind::body, "osb_pd",
-                     "linearized ordinary state-based peridynamic body on a particle grid (box, extruded section, STL)",
-                     body_schema(false), [](const ParamSet& p, BuildContext& c) { return make_body(p, c, false); });
-  reg.add_type<Body>(Kind::body, "bond_pd", "bond-based peridynamic body (ν = 1/4), one element per bond",
-                     body_schema(true), [](const ParamSet& p, BuildContext& c) { return make_body(p, c, true); });
-  reg.add_type<Load>(Kind::load, "body_force", "force per unit volume on the particles of a region of a PD body",
-                     load_schema(false),
-                     [](const ParamSet& p, BuildContext& c) { return std::make_shared<ParticleLoad>(p, c, false); });
-  reg.add_type<Load>(Kind::load, "distributed_force",
-                     "a total force spread over the particles of a region or layer of a PD body (by volume)",
-                     load_schema(true),
-                     [](const ParamSet& p, BuildContext& c) { return std::make_shared<ParticleLoad>(p, c, true); });
+  add_options<Body, OsbPdOptions>(
+      reg, Kind::body, "osb_pd",
+      "linearized ordinary state-based peridynamic body on a particle grid (box, extruded section, STL)",
+      [](const OsbPdOptions& o, const ParamSet& p, BuildContext& c) { return make_body(o, p, c); });
+  add_options<Body, BondPdOptions>(
+      reg, Kind::body, "bond_pd", "bond-based peridynamic body (ν = 1/4), one element per bond",
+      [](const BondPdOptions& o, const ParamSet& p, BuildContext& c) { return make_body(o, p, c); });
+  add_options<Load, BodyForceOptions>(
+      reg, Kind::load, "body_force", "force per unit volume on the particles of a region of a PD body",
+      [](const BodyForceOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<ParticleLoad>(o, p, c); });
+  add_options<Load, DistributedForceOptions>(
+      reg, Kind::load, "distributed_force",
+      "a total force spread over the particles of a region or layer of a PD body (by volume)",
+      [](const DistributedForceOptions& o, const ParamSet& p, BuildContext& c) {
+        return std::make_shared<ParticleLoad>(o, p, c);
+      });
 }
 
 }  // namespace peribeam::osb_pd

@@ -6,24 +6,38 @@
 #include "core/body.hpp"
 #include "core/build_context.hpp"
 #include "core/model.hpp"
+#include "core/options.hpp"
 
 namespace peribeam::spring_chain {
 
 namespace {
 
+/// `spring_chain`: n springs between y = from and y = to on the line (x, ·, z).
+struct SpringChainOptions {
+  double from = 0, to = 0;
+  long springs = 10;
+  double axial_stiffness = 1.0, transverse_stiffness = 1.0;
+  double x = 0.0, z = 0.0;
+  template <class F>
+  void fields(F& f) {
+    f("from", from, "y of the first node").with_unit("length").require();
+    f("to", to, "y of the last node").with_unit("length").require();
+    f("springs", springs, "number of springs (nodes = springs + 1)").in_range(1.0, 1e7);
+    f("axial_stiffness", axial_stiffness, "EA: axial stiffness times length of each spring").with_unit("force").positive();
+    f("transverse_stiffness", transverse_stiffness, "GA: transverse stiffness times length").with_unit("force").positive();
+    f("x", x, "x of the chain's line").with_unit("length");
+    f("z", z, "z of the chain's line").with_unit("length");
+  }
+};
+
 /// Nodes at y_k = from + k·(to − from)/n on the line (x0, ·, z0); spring k joins nodes k and k+1 with
 /// stiffness EA/L_k along y and GA/L_k in x and z, so a tip force F gives u(y) = F·(y−from)/(EA or GA).
 class SpringChain : public Body {
  public:
-  explicit SpringChain(const ParamSet& p) {
-    from_ = p.real("from");
-    to_ = p.real("to");
+  SpringChain(const SpringChainOptions& o, const ParamSet& p)
+      : from_(o.from), to_(o.to), ea_(o.axial_stiffness), ga_(o.transverse_stiffness), x0_(o.x), z0_(o.z),
+        n_(static_cast<std::size_t>(o.springs)) {
     if (!(to_ > from_)) p.fail("to", "'to' must be greater than 'from'");
-    n_ = static_cast<std::size_t>(p.integer("springs"));
-    ea_ = p.real("axial_stiffness");
-    ga_ = p.real("transverse_stiffness");
-    x0_ = p.real("x");
-    z0_ = p.real("z");
   }
   std::size_t node_count() const override { return n_ + 1; }
   std::size_t element_count() const override { return n_; }
@@ -82,12 +96,27 @@ class SpringChain : public Body {
   std::size_t n_ = 1;
 };
 
+/// `node_tie`: the slave body's node at slave_point follows the master body at master_point.
+struct NodeTieOptions {
+  std::string master, slave;
+  std::array<double, 3> master_point{}, slave_point{};
+  template <class F>
+  void fields(F& f) {
+    f.reference("master", master, "body", "body whose interpolation is the master").require();
+    f("master_point", master_point, "point of the master body").with_unit("length").require();
+    f.reference("slave", slave, "body", "body whose node is tied").require();
+    f("slave_point", slave_point, "node of the slave body").with_unit("length").require();
+  }
+};
+
 /// Ties a point of one body to a point of another: u_b(at_b) = u_a(at_a), component by component,
 /// with the slave dof taken from body b (which must have a node there).
 class NodeTie : public Coupling {
  public:
-  NodeTie(const ParamSet& p, BuildContext& ctx) : a_(&ctx.body(p, "master")), b_(&ctx.body(p, "slave")) {
-    auto pa = p.vec3("master_point"), pb = p.vec3("slave_point");
+  NodeTie(const NodeTieOptions& o, const ParamSet& p, BuildContext& ctx)
+      : a_(&ctx.body(p, "master")), b_(&ctx.body(p, "slave")) {
+    const auto& pa = o.master_point;
+    const auto& pb = o.slave_point;
     const Vec3 xa(pa[0], pa[1], pa[2]), xb(pb[0], pb[1], pb[2]);
     if (!a_->contains(xa, 1e-9 * (1 + xa.norm()))) p.fail("master_point", "the point is outside body '" + a_->name() + "'");
     Region r;
@@ -116,28 +145,12 @@ class NodeTie : public Coupling {
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  {
-    Schema s;
-    s.required("from", ParamType::real, "y of the first node").with_unit("length");
-    s.required("to", ParamType::real, "y of the last node").with_unit("length");
-    s.optional("springs", ParamType::integer, 10L, "number of springs (nodes = springs + 1)").in_range(1.0, 1e7);
-    s.optional("axial_stiffness", ParamType::real, 1.0, "EA: axial stiffness times length of each spring").with_unit("force").positive();
-    s.optional("transverse_stiffness", ParamType::real, 1.0, "GA: transverse stiffness times length").with_unit("force").positive();
-    s.optional("x", ParamType::real, 0.0, "x of the chain's line").with_unit("length");
-    s.optional("z", ParamType::real, 0.0, "z of the chain's line").with_unit("length");
-    reg.add_type<Body>(Kind::body, "spring_chain", "chain of linear springs along y (verification body, closed-form answers)",
-                       s, [](const ParamSet& p, BuildContext&) { return std::make_shared<SpringChain>(p); });
-  }
-  {
-    Schema s;
-    s.required("master", ParamType::reference, "body whose interpolation is the master").ref_kind = "body";
-    s.required("master_point", ParamType::vec3, "point of the master body").with_unit("length");
-    s.required("slave", ParamType::reference, "body whose node is tied").ref_kind = "body";
-    s.required("slave_point", ParamType::vec3, "node of the slave body").with_unit("length");
-    reg.add_type<Coupling>(Kind::coupling, "node_tie",
-                           "ties a node of one body to a point of another by multi-point constraints", s,
-                           [](const ParamSet& p, BuildContext& c) { return std::make_shared<NodeTie>(p, c); });
-  }
+  add_options<Body, SpringChainOptions>(
+      reg, Kind::body, "spring_chain", "chain of linear springs along y (verification body, closed-form answers)",
+      [](const SpringChainOptions& o, const ParamSet& p, BuildContext&) { return std::make_shared<SpringChain>(o, p); });
+  add_options<Coupling, NodeTieOptions>(
+      reg, Kind::coupling, "node_tie", "ties a node of one body to a point of another by multi-point constraints",
+      [](const NodeTieOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<NodeTie>(o, p, c); });
 }
 
 }  // namespace peribeam::spring_chain

@@ -132,6 +132,8 @@ std::vector<Malformed> table() {
        "'spacing' = 0 is out of range: must be > 0"},
       {"negative_horizon", edit_pd(4, "  b: {type: osb_pd, material: m, spacing: 1, horizon: -2,"), {}, "s.yaml:4:55",
        "'horizon' = -2 is out of range: must be > 0"},
+      {"region_without_type", edit_pd(5, "      region: {min: [0, 0, 0], max: [4, 8, 4]}}"), {}, "s.yaml:5:15",
+       "'region' needs a 'type': one of {box, extruded_section, surface_file}"},
       {"negative_section_size", std::string(kBase) + "sections:\n  r: {type: rectangle, width: -3, height: 2}\n", {}, "s.yaml:22:31",
        "'width' = -3 is out of range: must be > 0"},
       {"horizon_below_spacing", edit_pd(4, "  b: {type: osb_pd, material: m, spacing: 1, horizon: 0.5,"), {}, "s.yaml:4:55",
