@@ -11,7 +11,7 @@
 // 0.865 with partial volumes, 0.884 with the energy correction, 0.940 with both). Known causes, none of
 // which a tolerance could be derived from a priori:
 //  - surface effect: within δ of a free face the families are truncated and, at δ = 2Δx on the
-//    cubic lattice, too stiff (tests/verification/pd/test_pd_bar.cpp); bending loads exactly the
+//    cubic lattice, too stiff (tests/verification/osb_pd/test_pd_bar.cpp); bending loads exactly the
 //    outer fibres, and the skin of thickness δ = 2 mm is 40 % of this 10 mm section;
 //  - the nonlocal clamp: bonds reach up to δ into the fixed layer, which clamps the particles of
 //    y ∈ [0, δ] harder than a local clamp on the face y = 0;
