@@ -69,6 +69,7 @@ struct ParamSpec {
   ParamSpec& require() {
     required = true;
     default_value = std::monostate{};
+    variant_default.clear();  // a required variant names its type
     return *this;
   }
   ParamSpec& items(std::size_t lo, std::size_t hi) { min_items = lo; max_items = hi; return *this; }

@@ -20,13 +20,6 @@ using pd::PdOptions;
 
 Vec3 vec3(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
-/// A required variant refuses a map without `type`: SchemaBuilder gives a variant the type of the
-/// alternative the member holds as its default, which a required parameter must not have.
-ParamSpec& no_default_type(ParamSpec& s) {
-  s.variant_default.clear();
-  return s;
-}
-
 /// `region: {type: box}`: the closed box [min, max].
 struct BoxRegion {
   static constexpr const char* type = "box";
@@ -128,10 +121,10 @@ struct OsbPdOptions {
       "one grid point (particles sit at origin + Δx·(i, j, k)); absent = the region's lower bounding-box corner + "
       "Δx/2, i.e. particles at cell centres")
         .with_unit("length");
-    no_default_type(f("region", region,
-                      "where the particles are (closed rule: grid points on the boundary are kept): box, "
-                      "extruded_section or surface_file")
-                        .require());
+    f("region", region,
+      "where the particles are (closed rule: grid points on the boundary are kept): box, extruded_section or "
+      "surface_file")
+        .require();
     f("cracks", cracks,
       "pre-cracks: bonds whose segment crosses one are removed before anything else (a bond ending exactly on the "
       "crack surface is kept)");
