@@ -57,43 +57,79 @@ const char* plural(const std::string& kind) {
   return "?";
 }
 
-Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Override>& overrides,
-                  const Registry& registry) {
-  SceneValidator v(file, registry);
-  if (!root.IsDefined() || root.IsNull()) throw InputError({file, 1, 1}, "the scene is empty");
-  if (!root.IsMap()) v.fail(root, "a scene must be a map of sections (bodies:, loads:, ...)");
-  apply_overrides(root, overrides, v.override_nodes);
-
-  Scene scene;
-  scene.file = file;
-  scene.overrides = overrides;
-  std::vector<std::string> top;
-  for (const auto& s : kTopLevel) top.push_back(s.key);
-  for (const char* k : {"title", "probes", "solver", "analysis"}) top.push_back(k);
-
-  for (auto& [k, value] : v.map_entries(root, "the scene")) {
-    const std::string key = k.Scalar();
-    if (std::find(top.begin(), top.end(), key) == top.end()) {
-      std::string near = nearest(key, top);
-      v.fail(k, "unknown top-level key '" + key + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+/// The `probes:` map: a point, or {at: point, body: name}.
+void parse_probes(const YAML::Node& pn, SceneValidator& v, Scene& scene) {
+  for (auto& [k, p] : v.map_entries(pn, "'probes'")) {
+    Probe probe;
+    probe.name = k.Scalar();
+    probe.where = v.at(k);
+    YAML::Node point = p;
+    if (p.IsMap()) {
+      for (auto& [pk, pv] : v.map_entries(p, "probe '" + probe.name + "'")) {
+        const std::string key = pk.Scalar();
+        if (key != "at" && key != "body") {
+          std::string near = nearest(key, {"at", "body"});
+          v.fail(pk, "unknown key '" + key + "' in probe '" + probe.name + "'" +
+                         (near.empty() ? " (valid: at body)" : "; did you mean '" + near + "'?"));
+        }
+      }
+      point.reset(p["at"]);
+      if (!point) v.fail(p, "missing required key 'at' in probe '" + probe.name + "'");
+      if (YAML::Node b = p["body"]) {
+        if (!b.IsScalar()) v.fail(b, "'body' must be a name");
+        probe.body = b.Scalar();
+        v.refs.push_back({"body", probe.body, v.at(b)});
+      }
     }
+    ParamSpec spec;
+    spec.name = "probe " + probe.name;
+    spec.type = ParamType::vec3;
+    auto xyz = v.as_reals(point, spec);
+    probe.point = {xyz[0], xyz[1], xyz[2]};
+    scene.probes.push_back(probe);
   }
+}
 
-  if (YAML::Node t = root["title"]) {
-    if (!t.IsScalar()) v.fail(t, "'title' must be text");
-    scene.title = t.Scalar();
+/// Every name a reference parameter gave must be an entry of its kind.
+void check_references(const SceneValidator& v, const std::map<std::string, std::set<std::string>>& defined) {
+  for (const auto& r : v.refs) {
+    const auto it = defined.find(r.kind);
+    const std::set<std::string> none;
+    const auto& names = it == defined.end() ? none : it->second;
+    if (names.count(r.name)) continue;
+    std::vector<std::string> list(names.begin(), names.end());
+    std::string near = nearest(r.name, list);
+    std::string msg = r.kind + " '" + r.name + "' is not defined in '" + plural(r.kind) + "'";
+    if (!near.empty()) msg += "; did you mean '" + near + "'?";
+    else if (list.empty()) msg += " (there are none)";
+    else {
+      msg += " (defined:";
+      for (const auto& nm : list) msg += " " + nm;
+      msg += ")";
+    }
+    throw InputError(r.where, msg);
   }
+}
 
-  std::map<std::string, std::set<std::string>> defined;
+/// The scene's list of a kind.
+std::vector<ParamSet>& list_of(Scene& scene, Kind kind) {
+  switch (kind) {
+    case Kind::material: return scene.materials;
+    case Kind::section: return scene.sections;
+    case Kind::body: return scene.bodies;
+    case Kind::coupling: return scene.couplings;
+    case Kind::constraint: return scene.constraints;
+    case Kind::load: return scene.loads;
+    default: return scene.outputs;
+  }
+}
+
+/// The entries of the top-level maps and lists; the names of named entries into `defined`.
+void parse_entries(const YAML::Node& root, SceneValidator& v, Scene& scene,
+                   std::map<std::string, std::set<std::string>>& defined) {
   for (const auto& s : kTopLevel) {
     YAML::Node n = root[s.key];
-    auto& list = s.kind == Kind::material ? scene.materials
-                 : s.kind == Kind::section ? scene.sections
-                 : s.kind == Kind::body ? scene.bodies
-                 : s.kind == Kind::coupling ? scene.couplings
-                 : s.kind == Kind::constraint ? scene.constraints
-                 : s.kind == Kind::load ? scene.loads
-                                          : scene.outputs;
+    auto& list = list_of(scene, s.kind);
     if (!n || n.IsNull()) continue;
     if (s.named) {
       for (auto& [k, entry] : v.map_entries(n, std::string("'") + s.key + "'")) {
@@ -110,7 +146,35 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
       }
     }
   }
+}
 
+Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Override>& overrides,
+                  const Registry& registry) {
+  SceneValidator v(file, registry);
+  if (!root.IsDefined() || root.IsNull()) throw InputError({file, 1, 1}, "the scene is empty");
+  if (!root.IsMap()) v.fail(root, "a scene must be a map of sections (bodies:, loads:, ...)");
+  apply_overrides(root, overrides, v.override_nodes);
+
+  Scene scene;
+  scene.file = file;
+  scene.overrides = overrides;
+  std::vector<std::string> top;
+  for (const auto& s : kTopLevel) top.push_back(s.key);
+  for (const char* k : {"title", "probes", "solver", "analysis"}) top.push_back(k);
+  for (auto& [k, value] : v.map_entries(root, "the scene")) {
+    const std::string key = k.Scalar();
+    if (std::find(top.begin(), top.end(), key) == top.end()) {
+      std::string near = nearest(key, top);
+      v.fail(k, "unknown top-level key '" + key + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+  }
+  if (YAML::Node t = root["title"]) {
+    if (!t.IsScalar()) v.fail(t, "'title' must be text");
+    scene.title = t.Scalar();
+  }
+
+  std::map<std::string, std::set<std::string>> defined;
+  parse_entries(root, v, scene, defined);
   // Solver and analysis: one map each with a type; the registry's default when absent.
   auto single = [&](const char* key, Kind kind, ParamSet& out) {
     YAML::Node n = root[key];
@@ -124,54 +188,8 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
   };
   single("solver", Kind::solver, scene.solver);
   single("analysis", Kind::analysis, scene.analysis);
-
-  if (YAML::Node pn = root["probes"]) {
-    for (auto& [k, p] : v.map_entries(pn, "'probes'")) {
-      Probe probe;
-      probe.name = k.Scalar();
-      probe.where = v.at(k);
-      YAML::Node point = p;
-      if (p.IsMap()) {
-        for (auto& [pk, pv] : v.map_entries(p, "probe '" + probe.name + "'")) {
-          const std::string key = pk.Scalar();
-          if (key != "at" && key != "body") {
-            std::string near = nearest(key, {"at", "body"});
-            v.fail(pk, "unknown key '" + key + "' in probe '" + probe.name + "'" +
-                           (near.empty() ? " (valid: at body)" : "; did you mean '" + near + "'?"));
-          }
-        }
-        point.reset(p["at"]);
-        if (!point) v.fail(p, "missing required key 'at' in probe '" + probe.name + "'");
-        if (YAML::Node b = p["body"]) {
-          if (!b.IsScalar()) v.fail(b, "'body' must be a name");
-          probe.body = b.Scalar();
-          v.refs.push_back({"body", probe.body, v.at(b)});
-        }
-      }
-      ParamSpec spec;
-      spec.name = "probe " + probe.name;
-      spec.type = ParamType::vec3;
-      auto xyz = v.as_reals(point, spec);
-      probe.point = {xyz[0], xyz[1], xyz[2]};
-      scene.probes.push_back(probe);
-    }
-  }
-
-  for (const auto& r : v.refs) {
-    const auto& names = defined[r.kind];
-    if (names.count(r.name)) continue;
-    std::vector<std::string> list(names.begin(), names.end());
-    std::string near = nearest(r.name, list);
-    std::string msg = r.kind + " '" + r.name + "' is not defined in '" + plural(r.kind) + "'";
-    if (!near.empty()) msg += "; did you mean '" + near + "'?";
-    else if (list.empty()) msg += " (there are none)";
-    else {
-      msg += " (defined:";
-      for (const auto& nm : list) msg += " " + nm;
-      msg += ")";
-    }
-    throw InputError(r.where, msg);
-  }
+  if (YAML::Node pn = root["probes"]) parse_probes(pn, v, scene);
+  check_references(v, defined);
   return scene;
 }
 
