@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 
 #include "core/build_context.hpp"
@@ -14,39 +13,11 @@
 
 namespace peribeam::cuf {
 
-namespace {
-
 std::string point_text(const Vec3& x) {
   std::ostringstream o;
   o << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
   return o.str();
 }
-
-/// Lagrange cell functions and their x/z derivatives at reference point (ξ, η).
-void cell_values(const SectionMesh& mesh, int cell, double xi, double eta, ExpansionValues& v) {
-  Eigen::VectorXd dxi, deta;
-  quad_shape(mesh.order, xi, eta, v.f, dxi, deta);
-  const auto& ids = mesh.cells[cell];
-  Eigen::Matrix2d j = Eigen::Matrix2d::Zero();  // [∂x/∂ξ ∂x/∂η; ∂z/∂ξ ∂z/∂η]
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    j.col(0) += dxi[k] * mesh.nodes[ids[k]];
-    j.col(1) += deta[k] * mesh.nodes[ids[k]];
-  }
-  const Eigen::Matrix2d jit = j.inverse().transpose();  // (∂/∂x, ∂/∂z) = J⁻ᵀ (∂/∂ξ, ∂/∂η)
-  v.fx = jit(0, 0) * dxi + jit(0, 1) * deta;
-  v.fz = jit(1, 0) * dxi + jit(1, 1) * deta;
-}
-
-double cell_jacobian(const SectionMesh& mesh, int cell, double xi, double eta) {
-  Eigen::VectorXd n, dxi, deta;
-  quad_shape(mesh.order, xi, eta, n, dxi, deta);
-  Eigen::Vector2d tx = Eigen::Vector2d::Zero(), te = Eigen::Vector2d::Zero();
-  const auto& ids = mesh.cells[cell];
-  for (std::size_t k = 0; k < ids.size(); ++k) tx += dxi[k] * mesh.nodes[ids[k]], te += deta[k] * mesh.nodes[ids[k]];
-  return tx[0] * te[1] - tx[1] * te[0];
-}
-
-}  // namespace
 
 CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& material, BeamOptions options)
     : mesh_(std::move(mesh)), opt_(std::move(options)) {
@@ -57,6 +28,8 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   if (opt_.element_order < 1 || opt_.element_order > 3) throw InputError("beam elements are B2, B3 or B4");
   const int p = opt_.element_order;
   const double le = (opt_.to - opt_.from) / opt_.elements;
+  expansion_ = make_expansion(m, opt_);
+  terms_ = expansion_->terms();
 
   // Material slots: 0 = the body's material, then one per distinct part material.
   std::vector<const Material*> slots{&material};
@@ -72,7 +45,7 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   materials_ = slots;
   for (const Material* mat : slots) {
     Mat6 c = mat->stiffness();
-    if (opt_.expansion == ExpansionKind::taylor && opt_.poisson_correction) {
+    if (expansion_->poisson_correction()) {
       // Normal stresses decoupled (σ_ii = E ε_ii): the axial stress no longer feels the transverse
       // normal strains that a low-order expansion cannot make vary over the section.
       const double e = mat->youngs_modulus();
@@ -81,18 +54,6 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     }
     c_.push_back(c);
     q_.push_back(constitutive_blocks(c));
-  }
-
-  // Expansion.
-  if (opt_.expansion == ExpansionKind::taylor) {
-    Eigen::Vector2d lo = m.nodes[0], hi = lo;
-    for (const auto& n : m.nodes) lo = lo.cwiseMin(n), hi = hi.cwiseMax(n);
-    const SectionProperties props = compute_properties(m);
-    const double scale = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]);
-    taylor_ = std::make_unique<TaylorBasis>(opt_.taylor_order, props.centroid[0], props.centroid[1], scale);
-    terms_ = taylor_->terms();
-  } else {
-    terms_ = static_cast<int>(m.nodes.size());
   }
 
   // Active cells per element (variable section).
@@ -135,22 +96,17 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     for (long e = std::lround((from - opt_.from) / le); e < std::lround((to - opt_.from) / le); ++e) kinematic_only_[e] = 1;
   }
 
+  // Section pieces and their nuclei, computed once: per cell (LE), per active cell set (TE).
+  const std::vector<std::vector<SectionPiece>> pieces = expansion_->pieces(active_, cell_material_);
+
   // Body nodes: the (beam node, term) pairs some kept element uses.
   const int n_beam_nodes = opt_.elements * p + 1;
   node_of_pair_.assign(static_cast<std::size_t>(n_beam_nodes) * terms_, -1);
   std::vector<char> used(node_of_pair_.size(), 0);
-  for (int e = 0; e < opt_.elements; ++e) {
-    if (active_[e].empty()) continue;
-    for (int jl = 0; jl <= p; ++jl) {
-      const int i = e * p + jl;
-      if (opt_.expansion == ExpansionKind::taylor) {
-        for (int t = 0; t < terms_; ++t) used[static_cast<std::size_t>(i) * terms_ + t] = 1;
-      } else {
-        for (int c : active_[e])
-          for (int t : m.cells[c]) used[static_cast<std::size_t>(i) * terms_ + t] = 1;
-      }
-    }
-  }
+  for (int e = 0; e < opt_.elements; ++e)
+    for (int jl = 0; jl <= p; ++jl)
+      for (const SectionPiece& piece : pieces[e])
+        for (int t : piece.terms) used[static_cast<std::size_t>(e * p + jl) * terms_ + t] = 1;
   for (std::size_t k = 0; k < used.size(); ++k)
     if (used[k]) {
       node_of_pair_[k] = static_cast<long>(node_pairs_.size());
@@ -158,69 +114,17 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     }
   if (node_pairs_.empty()) throw InputError("every element of the beam has all its section parts removed");
 
-  // Section nuclei, computed once: per cell (LE), per active cell set (TE).
   axial_ = axial_integrals(p, le, opt_.integration);
   axial_mass_ = axial_integrals(p, le, AxialIntegration::full)[0];  // kind 0: N_j N_i
-  ExpansionValues v;
-  if (opt_.expansion == ExpansionKind::lagrange) {
-    const GaussRule g = gauss_legendre(m.order + 2);
-    le_section_.reserve(m.cells.size());
-    for (int c = 0; c < static_cast<int>(m.cells.size()); ++c) {
-      NineMatrices s = zero_nine(m.nodes_per_cell());
-      for (std::size_t a = 0; a < g.x.size(); ++a)
-        for (std::size_t b = 0; b < g.x.size(); ++b) {
-          cell_values(m, c, g.x[a], g.x[b], v);
-          accumulate_section(v, g.w[a] * g.w[b] * cell_jacobian(m, c, g.x[a], g.x[b]), s);
-        }
-      le_section_.push_back(std::move(s));
-    }
-  } else {
-    // Products of order-N monomials on order-p cells: N + p + 1 points per direction integrate
-    // them exactly on straight-sided cells.
-    const GaussRule g = gauss_legendre(opt_.taylor_order + m.order + 1);
-    std::vector<NineMatrices> per_cell;
-    per_cell.reserve(m.cells.size());
-    for (int c = 0; c < static_cast<int>(m.cells.size()); ++c) {
-      NineMatrices s = zero_nine(terms_);
-      for (std::size_t a = 0; a < g.x.size(); ++a)
-        for (std::size_t b = 0; b < g.x.size(); ++b) {
-          const Eigen::Vector2d x = cell_point(m, c, g.x[a], g.x[b]);
-          taylor_->eval(x[0], x[1], v);
-          accumulate_section(v, g.w[a] * g.w[b] * cell_jacobian(m, c, g.x[a], g.x[b]), s);
-        }
-      per_cell.push_back(std::move(s));
-    }
-    for (int e = 0; e < opt_.elements; ++e) {
-      if (active_[e].empty() || te_section_.count(active_[e])) continue;
-      std::vector<std::pair<int, NineMatrices>> by_material;
-      for (int c : active_[e]) {
-        auto it = std::find_if(by_material.begin(), by_material.end(),
-                               [&](const auto& bm) { return bm.first == cell_material_[c]; });
-        if (it == by_material.end()) it = by_material.insert(by_material.end(), {cell_material_[c], zero_nine(terms_)});
-        for (int k = 0; k < 9; ++k) it->second[k] += per_cell[c][k];
-      }
-      te_section_.emplace(active_[e], std::move(by_material));
-    }
-  }
 
   // Elements.
-  for (int e = 0; e < opt_.elements; ++e) {
-    if (active_[e].empty()) continue;
-    if (opt_.expansion == ExpansionKind::taylor) {
-      Element el{e, -1, {}, {}};
-      for (const auto& [slot, nucleus] : te_section_.at(active_[e])) el.sections.emplace_back(slot, &nucleus);
+  for (int e = 0; e < opt_.elements; ++e)
+    for (const SectionPiece& piece : pieces[e]) {
+      Element el{e, {}, piece.nuclei};
       for (int jl = 0; jl <= p; ++jl)
-        for (int t = 0; t < terms_; ++t) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
+        for (int t : piece.terms) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
       elements_.push_back(std::move(el));
-    } else {
-      for (int c : active_[e]) {
-        Element el{e, c, {}, {{cell_material_[c], &le_section_[c]}}};
-        for (int jl = 0; jl <= p; ++jl)
-          for (int t : m.cells[c]) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
-        elements_.push_back(std::move(el));
-      }
     }
-  }
 }
 
 double CufBeam::node_y(int i) const {
@@ -291,10 +195,9 @@ void CufBeam::mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const {
 }
 
 Eigen::VectorXd CufBeam::rigid_translation(int axis) const {
-  if (opt_.expansion == ExpansionKind::lagrange) return Body::rigid_translation(axis);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dof_count()));
   for (std::size_t k = 0; k < node_pairs_.size(); ++k)
-    if (node_pairs_[k].second == 0) r[static_cast<Eigen::Index>(3 * k + axis)] = 1;  // term 0: x̂⁰ẑ⁰ = 1
+    if (expansion_->translates(node_pairs_[k].second)) r[static_cast<Eigen::Index>(3 * k + axis)] = 1;
   return r;
 }
 
@@ -302,14 +205,7 @@ bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) co
   const CellPoint cp = locate(*mesh_, Eigen::Vector2d(x, z), tol, active_[e]);
   if (cp.cell < 0) return false;
   out.cell = cp.cell;
-  if (opt_.expansion == ExpansionKind::taylor) {
-    taylor_->eval(x, z, out.v);
-    out.terms.resize(terms_);
-    for (int t = 0; t < terms_; ++t) out.terms[t] = t;
-  } else {
-    cell_values(*mesh_, cp.cell, cp.xi, cp.eta, out.v);
-    out.terms = mesh_->cells[cp.cell];
-  }
+  expansion_->evaluate(cp, x, z, out.terms, out.v);
   return true;
 }
 
@@ -379,15 +275,15 @@ Sample CufBeam::sample(const Vec3& x, std::span<const double> u) const {
 std::vector<std::size_t> CufBeam::dofs_in(const Region& region, std::array<bool, 3> comps) const {
   const bool section_bounded = std::isfinite(region.bounds[0][0]) || std::isfinite(region.bounds[0][1]) ||
                                std::isfinite(region.bounds[2][0]) || std::isfinite(region.bounds[2][1]);
-  if (section_bounded && opt_.expansion == ExpansionKind::taylor)
-    throw InputError("beam '" + name() +
-                     "' has a Taylor expansion, whose terms belong to whole sections: select by y only");
+  if (section_bounded && !expansion_->nodal())
+    throw InputError("beam '" + name() + "' has a " + expansion_->name() +
+                     " expansion, whose terms belong to whole sections: select by y only");
   const double tol = 1e-9 * (1 + std::abs(opt_.from) + std::abs(opt_.to));
   std::vector<std::size_t> out;
   for (std::size_t k = 0; k < node_pairs_.size(); ++k) {
     const auto [i, t] = node_pairs_[k];
     Vec3 x(0, node_y(i), 0);
-    if (opt_.expansion == ExpansionKind::lagrange) x = Vec3(mesh_->nodes[t][0], node_y(i), mesh_->nodes[t][1]);
+    if (expansion_->nodal()) x = Vec3(expansion_->node(t)[0], node_y(i), expansion_->node(t)[1]);
     Region r = region;
     if (!section_bounded) r.bounds[0] = r.bounds[2] = {-Region::inf, Region::inf};
     if (!r.contains(x, tol)) continue;
@@ -457,14 +353,8 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
 
 void CufBeam::describe(nlohmann::json& out) const {
   static const char* elem[] = {"", "B2", "B3", "B4"};
-  static const char* cell[] = {"", "L4", "L9", "L16"};
   static const char* integ[] = {"full", "selective", "reduced"};
-  if (opt_.expansion == ExpansionKind::taylor) {
-    out["expansion"] = "TE-" + std::to_string(opt_.taylor_order);
-    out["poisson_correction"] = opt_.poisson_correction;
-  } else {
-    out["expansion"] = std::string("LE (") + cell[mesh_->order] + ")";
-  }
+  expansion_->describe(out);
   out["expansion_terms"] = terms_;
   out["beam_element"] = elem[opt_.element_order];
   out["beam_elements"] = opt_.elements;
@@ -473,244 +363,6 @@ void CufBeam::describe(nlohmann::json& out) const {
   out["axial_integration"] = integ[static_cast<int>(opt_.integration)];
   out["section_nodes"] = mesh_->nodes.size();
   out["section_cells"] = mesh_->cells.size();
-}
-
-// ---------------------------------------------------------------------------------------------
-// Loads.
-
-namespace {
-
-/// A beam load reduced once, at build time, to generalized forces on body-local dofs.
-class GeneralizedLoad : public Load {
- public:
-  void apply(ForceSink& sink) const override {
-    for (const auto& [dof, v] : gen_) sink.add(*body_, dof, v);
-  }
-  Vec3 resultant() const override { return force_; }
-
- protected:
-  /// The cuf_beam named by parameter `body`; InputError naming `type` when it is another body.
-  const CufBeam& beam(const ParamSet& p, BuildContext& ctx, const char* type) {
-    body_ = dynamic_cast<const CufBeam*>(&ctx.body(p, "body"));
-    if (!body_) p.fail("body", std::string(type) + " acts on cuf_beam bodies");
-    return *body_;
-  }
-  const CufBeam* body_ = nullptr;
-  Vec3 force_ = Vec3::Zero();
-  std::vector<std::pair<std::size_t, double>> gen_;
-};
-
-/// Uniform traction over a rectangular patch of a section plane y = const (the whole section when no
-/// patch is given), integrated with the body's own interpolation.
-class SurfaceTraction : public GeneralizedLoad {
- public:
-  SurfaceTraction(const ParamSet& p, BuildContext& ctx) {
-    beam(p, ctx, "surface_traction");
-    const double y = p.real("y");
-    const SectionMesh& m = body_->mesh();
-    Eigen::Vector2d lo = m.nodes[0], hi = lo;
-    for (const auto& n : m.nodes) lo = lo.cwiseMin(n), hi = hi.cwiseMax(n);
-    std::array<double, 2> xr{lo[0], hi[0]}, zr{lo[1], hi[1]};
-    if (p.has("patch")) {
-      const ParamSet& patch = p.object("patch");
-      if (patch.has("x")) xr = patch.interval("x");
-      if (patch.has("z")) zr = patch.interval("z");
-      if (xr[0] == xr[1] || zr[0] == zr[1]) p.fail("patch", "the patch has no area");
-    }
-    // Split the patch at the node coordinates inside it so that (on structured meshes) every
-    // sub-rectangle lies in one cell and Gauss quadrature is exact there.
-    auto cuts = [](double a, double b, const std::vector<double>& coords) {
-      std::set<double> s{a, b};
-      for (double c : coords)
-        if (c > a && c < b) s.insert(c);
-      return std::vector<double>(s.begin(), s.end());
-    };
-    std::vector<double> xs, zs;
-    for (const auto& n : m.nodes) xs.push_back(n[0]), zs.push_back(n[1]);
-    const auto cx = cuts(xr[0], xr[1], xs), cz = cuts(zr[0], zr[1], zs);
-    const int order = body_->options().expansion == ExpansionKind::taylor ? body_->options().taylor_order : m.order;
-    const GaussRule g = gauss_legendre(order + 2);
-    double area = 0;
-    std::vector<std::pair<Basis, double>> points;
-    for (std::size_t a = 0; a + 1 < cx.size(); ++a)
-      for (std::size_t b = 0; b + 1 < cz.size(); ++b) {
-        const double hx = (cx[a + 1] - cx[a]) / 2, hz = (cz[b + 1] - cz[b]) / 2;
-        for (std::size_t qa = 0; qa < g.x.size(); ++qa)
-          for (std::size_t qb = 0; qb < g.x.size(); ++qb) {
-            const Vec3 x(cx[a] + hx * (1 + g.x[qa]), y, cz[b] + hz * (1 + g.x[qb]));
-            if (!body_->contains(x, 0.0)) continue;
-            const double w = g.w[qa] * g.w[qb] * hx * hz;
-            area += w;
-            points.emplace_back(body_->basis_at(x), w);
-          }
-      }
-    if (area <= 0) p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
-    auto f = p.vec3("total_force");
-    force_ = Vec3(f[0], f[1], f[2]);
-    const Vec3 t = force_ / area;
-    for (const auto& [basis, w] : points)
-      for (int c = 0; c < 3; ++c)
-        for (const auto& term : basis[c]) gen_.emplace_back(term.dof, term.weight * w * t[c]);
-  }
-};
-
-/// A force per unit length along y at a section point (x, z), over [from, to].
-class LineLoad : public GeneralizedLoad {
- public:
-  LineLoad(const ParamSet& p, BuildContext& ctx) {
-    beam(p, ctx, "line_load");
-    const auto xz = p.reals("at");
-    const double y0 = p.real("from"), y1 = p.real("to");
-    if (!(y1 > y0)) p.fail("to", "'to' must be greater than 'from'");
-    auto q = p.vec3("force_per_length");
-    const Vec3 qv(q[0], q[1], q[2]);
-    force_ = qv * (y1 - y0);
-    const auto& o = body_->options();
-    const double le = (o.to - o.from) / o.elements;
-    const GaussRule g = gauss_legendre(o.element_order + 2);
-    for (int e = 0; e < o.elements; ++e) {
-      const double a = std::max(y0, o.from + e * le), b = std::min(y1, o.from + (e + 1) * le);
-      if (b <= a) continue;
-      for (std::size_t k = 0; k < g.x.size(); ++k) {
-        const Vec3 x(xz[0], (a + b) / 2 + (b - a) / 2 * g.x[k], xz[1]);
-        if (!body_->contains(x, 1e-9 * (1 + x.norm())))
-          p.fail("at", "the line load leaves beam '" + body_->name() + "' at " + point_text(x));
-        const Basis basis = body_->basis_at(x);
-        for (int c = 0; c < 3; ++c)
-          for (const auto& t : basis[c]) gen_.emplace_back(t.dof, t.weight * g.w[k] * (b - a) / 2 * qv[c]);
-      }
-    }
-  }
-};
-
-}  // namespace
-
-void register_plugin(Registry& reg) {
-  {
-    Schema s;
-    s.required("section", ParamType::reference, "cross-section (a meshed section)").ref_kind = "section";
-    s.required("material", ParamType::reference, "material").ref_kind = "material";
-    auto& ex = s.add("expansion", ParamType::variant, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)");
-    ex.required = true;
-    auto te = std::make_shared<Schema>();
-    te->optional("order", ParamType::integer, 1L, "order N of the Taylor expansion (TE-N: (N+1)(N+2)/2 terms)").in_range(1.0, 20.0);
-    te->optional("poisson_correction", ParamType::choice, std::string("auto"),
-                 "decoupled normal stresses against Poisson locking (auto: on for TE-1 only)")
-        .choices = {"auto", "on", "off"};
-    ex.variants["taylor"] = te;
-    ex.variants["lagrange"] = std::make_shared<Schema>();
-    auto& axis = s.add("axis", ParamType::object, "the beam axis along y and its elements");
-    axis.required = true;
-    axis.nested = std::make_shared<Schema>();
-    axis.nested->required("from", ParamType::real, "y of the first end").with_unit("length");
-    axis.nested->required("to", ParamType::real, "y of the second end").with_unit("length");
-    axis.nested->optional("elements", ParamType::integer, 10L, "number of beam elements (equal lengths)").in_range(1.0, 1e6);
-    axis.nested->optional("element", ParamType::choice, std::string("B4"), "beam element: B2 (linear), B3 (quadratic), B4 (cubic)")
-        .choices = {"B2", "B3", "B4"};
-    axis.nested->optional("integration", ParamType::choice, std::string("full"),
-                          "axial integration: full, selective (reduced for all but ∫N'N'; cures shear locking of slender B2/B3) or reduced")
-        .choices = {"full", "selective", "reduced"};
-    auto& rm = s.optional("remove", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                          "spans where section parts are absent (variable section, e.g. where a PD subdomain lies)");
-    rm.nested = std::make_shared<Schema>();
-    rm.nested->required("parts", ParamType::strings, "section parts or groups removed").items(1, 1000);
-    rm.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
-    rm.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
-    auto& pmat = s.optional("part_materials", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                            "materials of some section parts (the rest take `material`), e.g. a stiff web: "
-                            "[{parts: [web], material: steel}]; later entries win");
-    pmat.nested = std::make_shared<Schema>();
-    pmat.nested->required("parts", ParamType::strings, "section parts or groups").items(1, 1000);
-    pmat.nested->required("material", ParamType::reference, "isotropic material of those parts").ref_kind = "material";
-    auto& ko = s.optional("kinematic_only", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                          "spans where the beam keeps its dofs but adds no stiffness: a coupled PD block covering the "
-                          "whole section there carries the load, and the beam only the coupling's kinematics (no "
-                          "stiffness counted twice where beam and block overlap)");
-    ko.nested = std::make_shared<Schema>();
-    ko.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
-    ko.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
-    reg.add_type<Body>(
-        Kind::body, "cuf_beam", "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions", s,
-        [](const ParamSet& p, BuildContext& ctx) {
-          auto sec = ctx.section<MeshedSection>(p, "section", "meshed section");
-          const ParamSet& ex = p.object("expansion");
-          const ParamSet& ax = p.object("axis");
-          BeamOptions o;
-          o.expansion = ex.type == "lagrange" ? ExpansionKind::lagrange : ExpansionKind::taylor;
-          if (o.expansion == ExpansionKind::taylor) {
-            o.taylor_order = static_cast<int>(ex.integer("order"));
-            const std::string& pc = ex.string("poisson_correction");
-            o.poisson_correction = pc == "on" || (pc == "auto" && o.taylor_order == 1);
-          }
-          o.from = ax.real("from");
-          o.to = ax.real("to");
-          if (!(o.to > o.from)) ax.fail("to", "'to' must be greater than 'from'");
-          o.elements = static_cast<int>(ax.integer("elements"));
-          const std::string& el = ax.string("element");
-          o.element_order = el == "B2" ? 1 : el == "B3" ? 2 : 3;
-          const std::string& in = ax.string("integration");
-          o.integration = in == "selective" ? AxialIntegration::selective
-                          : in == "reduced" ? AxialIntegration::reduced
-                                            : AxialIntegration::full;
-          for (const auto& r : p.objects("remove")) {
-            Removal rem;
-            for (const auto& part : r->strings("parts")) {
-              auto ids = sec->mesh.parts_named(part);
-              if (ids.empty()) {
-                std::string all;
-                for (const auto& n : sec->mesh.part_names) all += " " + n;
-                for (const auto& [g, ids2] : sec->mesh.groups) all += " " + g;
-                r->fail("parts", "section '" + p.string("section") + "' has no part '" + part + "' (parts:" + all + ")");
-              }
-              rem.parts.insert(rem.parts.end(), ids.begin(), ids.end());
-            }
-            rem.from = r->real("from");
-            rem.to = r->real("to");
-            o.removals.push_back(rem);
-          }
-          for (const auto& r : p.objects("kinematic_only")) o.kinematic_only.emplace_back(r->real("from"), r->real("to"));
-          for (const auto& r : p.objects("part_materials")) {
-            const Material& mat = ctx.material(*r, "material");
-            for (const auto& part : r->strings("parts")) {
-              auto ids = sec->mesh.parts_named(part);
-              if (ids.empty()) r->fail("parts", "section '" + p.string("section") + "' has no part or group '" + part + "'");
-              for (int id : ids) {
-                if (o.part_material.size() <= static_cast<std::size_t>(id)) o.part_material.resize(id + 1, nullptr);
-                o.part_material[id] = &mat;
-              }
-            }
-          }
-          auto mesh = std::shared_ptr<const SectionMesh>(sec, &sec->mesh);
-          try {
-            return std::make_shared<CufBeam>(mesh, ctx.material(p, "material"), o);
-          } catch (const InputError& e) {
-            if (!e.where().file.empty()) throw;
-            p.fail("", "body '" + p.name + "': " + e.message());
-          }
-        });
-  }
-  {
-    Schema s;
-    s.required("body", ParamType::reference, "the beam").ref_kind = "body";
-    s.required("y", ParamType::real, "the section plane y = const carrying the traction").with_unit("length");
-    auto& patch = s.add("patch", ParamType::object, "rectangle of the plane: x and z ranges (absent: the whole section)");
-    patch.nested = std::make_shared<Schema>();
-    patch.nested->add("x", ParamType::interval, "x range [min, max]").with_unit("length");
-    patch.nested->add("z", ParamType::interval, "z range [min, max]").with_unit("length");
-    s.required("total_force", ParamType::vec3, "resultant force, spread uniformly over the patch area").with_unit("force");
-    reg.add_type<Load>(Kind::load, "surface_traction", "uniform traction over a patch of a beam section plane", s,
-                       [](const ParamSet& p, BuildContext& c) { return std::make_shared<SurfaceTraction>(p, c); });
-  }
-  {
-    Schema s;
-    s.required("body", ParamType::reference, "the beam").ref_kind = "body";
-    s.required("at", ParamType::reals, "section point [x, z] of the load line").with_unit("length").items(2, 2);
-    s.required("from", ParamType::real, "start of the loaded span").with_unit("length");
-    s.required("to", ParamType::real, "end of the loaded span").with_unit("length");
-    s.required("force_per_length", ParamType::vec3, "force per unit length").with_unit("force/length");
-    reg.add_type<Load>(Kind::load, "line_load", "distributed force along the beam axis at a section point", s,
-                       [](const ParamSet& p, BuildContext& c) { return std::make_shared<LineLoad>(p, c); });
-  }
 }
 
 }  // namespace peribeam::cuf

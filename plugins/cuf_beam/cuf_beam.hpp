@@ -1,9 +1,9 @@
 #pragma once
 /// Plugin "cuf_beam": refined 1D beams of the Carrera Unified Formulation along y, with Taylor (TE)
-/// or Lagrange (LE) cross-section expansions and B2/B3/B4 elements (DESIGN.md §5.1).
-#include <map>
+/// or Lagrange (LE) cross-section expansions and B2/B3/B4 elements (DESIGN.md §5.1). The body is
+/// CufBeam; its expansion is an Expansion (expansion.hpp); the loads are SurfaceTraction and
+/// LineLoad; register_plugin.cpp registers the scene types.
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -11,35 +11,11 @@
 #include "core/material.hpp"
 #include "core/registry.hpp"
 #include "geometry/section_mesh.hpp"
+#include "plugins/cuf_beam/beam_options.hpp"
 #include "plugins/cuf_beam/cuf_kernels.hpp"
+#include "plugins/cuf_beam/expansion.hpp"
 
 namespace peribeam::cuf {
-
-/// Cross-section expansion kind.
-enum class ExpansionKind { taylor, lagrange };
-
-/// A span of the axis over which some section parts are absent (variable section).
-struct Removal {
-  std::vector<int> parts;  ///< part indices of the section mesh
-  double from = 0, to = 0; ///< y range; must fall on element boundaries
-};
-
-/// Everything that defines a beam, independent of scene files.
-struct BeamOptions {
-  ExpansionKind expansion = ExpansionKind::taylor;
-  int taylor_order = 1;             ///< N of TE-N
-  bool poisson_correction = false;  ///< TE: decoupled normal stresses (σ = E ε for normal components)
-  double from = 0, to = 1;          ///< axis span (y)
-  int elements = 10;
-  int element_order = 3;            ///< 1 = B2, 2 = B3, 3 = B4
-  AxialIntegration integration = AxialIntegration::full;
-  std::vector<Removal> removals;
-  /// Spans (element boundaries) whose elements keep their dofs but add no stiffness: a coupled PD
-  /// block that covers the whole section there carries the load, the beam only its kinematics.
-  std::vector<std::pair<double, double>> kinematic_only;
-  /// Material of each section part (index = part); empty or nullptr = the body's material.
-  std::vector<const Material*> part_material;
-};
 
 /// A CUF beam body. Body nodes are pairs (beam node i, expansion term τ) that some element uses;
 /// its stiffness is given per beam element (TE) or per (beam element, section cell) (LE).
@@ -74,6 +50,8 @@ class CufBeam : public Body {
 
   /// Number of expansion terms per beam node (TE: (N+1)(N+2)/2; LE: section nodes).
   int term_count() const { return terms_; }
+  /// The cross-section expansion.
+  const Expansion& expansion() const { return *expansion_; }
   /// Beam elements kept (with at least one active cell) out of options().elements.
   int kept_elements() const;
   const BeamOptions& options() const { return opt_; }
@@ -90,10 +68,9 @@ class CufBeam : public Body {
  private:
   struct Element {
     int beam_element;
-    int cell;  ///< LE: the section cell; TE: −1 (all active cells)
     std::vector<std::size_t> nodes;
     /// Section nuclei of this element with the material slot each one takes (LE: one; TE: one per
-    /// material among the element's active cells).
+    /// material among the element's active cells); owned by expansion_.
     std::vector<std::pair<int, const NineMatrices*>> sections;
   };
   /// Expansion values at (x, z) in beam element e: terms and their body node columns.
@@ -116,12 +93,12 @@ class CufBeam : public Body {
 
   std::shared_ptr<const SectionMesh> mesh_;
   BeamOptions opt_;
+  std::unique_ptr<Expansion> expansion_;  ///< over *mesh_
   std::vector<const Material*> materials_;  ///< material slots: 0 = the body's material, then the parts' own
   std::vector<Mat6> c_;        ///< constitutive matrix per material slot
   std::vector<NineBlocks> q_;
   std::vector<int> cell_material_;  ///< material slot of each section cell
-  int terms_ = 0;
-  std::unique_ptr<TaylorBasis> taylor_;
+  int terms_ = 0;                        ///< expansion_->terms()
   std::vector<std::vector<int>> active_;             ///< per beam element
   std::vector<std::pair<int, int>> node_pairs_;      ///< body node -> (beam node, term)
   std::vector<long> node_of_pair_;                   ///< (beam node, term) -> body node or −1
@@ -129,10 +106,10 @@ class CufBeam : public Body {
   std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
   NineMatrices axial_;                               ///< equal-length elements share it
   Eigen::MatrixXd axial_mass_;                       ///< ∫ N_j N_i dy, full rule
-  /// TE: per active cell set, one nucleus per material slot present in it.
-  std::map<std::vector<int>, std::vector<std::pair<int, NineMatrices>>> te_section_;
-  std::vector<NineMatrices> le_section_;                 ///< LE: per cell
 };
+
+/// "(x, y, z)" for messages.
+std::string point_text(const Vec3& x);
 
 /// Registers body cuf_beam and loads surface_traction, line_load.
 void register_plugin(Registry& registry);

@@ -1,0 +1,34 @@
+#include "plugins/cuf_beam/line_load.hpp"
+
+#include <algorithm>
+
+#include "geometry/quadrature.hpp"
+
+namespace peribeam::cuf {
+
+LineLoad::LineLoad(const ParamSet& p, BuildContext& ctx) {
+  beam(p, ctx, "line_load");
+  const auto xz = p.reals("at");
+  const double y0 = p.real("from"), y1 = p.real("to");
+  if (!(y1 > y0)) p.fail("to", "'to' must be greater than 'from'");
+  auto q = p.vec3("force_per_length");
+  const Vec3 qv(q[0], q[1], q[2]);
+  force_ = qv * (y1 - y0);
+  const auto& o = body_->options();
+  const double le = (o.to - o.from) / o.elements;
+  const GaussRule g = gauss_legendre(o.element_order + 2);
+  for (int e = 0; e < o.elements; ++e) {
+    const double a = std::max(y0, o.from + e * le), b = std::min(y1, o.from + (e + 1) * le);
+    if (b <= a) continue;
+    for (std::size_t k = 0; k < g.x.size(); ++k) {
+      const Vec3 x(xz[0], (a + b) / 2 + (b - a) / 2 * g.x[k], xz[1]);
+      if (!body_->contains(x, 1e-9 * (1 + x.norm())))
+        p.fail("at", "the line load leaves beam '" + body_->name() + "' at " + point_text(x));
+      const Basis basis = body_->basis_at(x);
+      for (int c = 0; c < 3; ++c)
+        for (const auto& t : basis[c]) gen_.emplace_back(t.dof, t.weight * g.w[k] * (b - a) / 2 * qv[c]);
+    }
+  }
+}
+
+}  // namespace peribeam::cuf

@@ -1,0 +1,57 @@
+#include "plugins/cuf_beam/surface_traction.hpp"
+
+#include <set>
+
+#include "geometry/quadrature.hpp"
+
+namespace peribeam::cuf {
+
+SurfaceTraction::SurfaceTraction(const ParamSet& p, BuildContext& ctx) {
+  beam(p, ctx, "surface_traction");
+  const double y = p.real("y");
+  const SectionMesh& m = body_->mesh();
+  Eigen::Vector2d lo = m.nodes[0], hi = lo;
+  for (const auto& n : m.nodes) lo = lo.cwiseMin(n), hi = hi.cwiseMax(n);
+  std::array<double, 2> xr{lo[0], hi[0]}, zr{lo[1], hi[1]};
+  if (p.has("patch")) {
+    const ParamSet& patch = p.object("patch");
+    if (patch.has("x")) xr = patch.interval("x");
+    if (patch.has("z")) zr = patch.interval("z");
+    if (xr[0] == xr[1] || zr[0] == zr[1]) p.fail("patch", "the patch has no area");
+  }
+  // Split the patch at the node coordinates inside it so that (on structured meshes) every
+  // sub-rectangle lies in one cell and Gauss quadrature is exact there.
+  auto cuts = [](double a, double b, const std::vector<double>& coords) {
+    std::set<double> s{a, b};
+    for (double c : coords)
+      if (c > a && c < b) s.insert(c);
+    return std::vector<double>(s.begin(), s.end());
+  };
+  std::vector<double> xs, zs;
+  for (const auto& n : m.nodes) xs.push_back(n[0]), zs.push_back(n[1]);
+  const auto cx = cuts(xr[0], xr[1], xs), cz = cuts(zr[0], zr[1], zs);
+  const GaussRule g = gauss_legendre(body_->expansion().degree() + 2);
+  double area = 0;
+  std::vector<std::pair<Basis, double>> points;
+  for (std::size_t a = 0; a + 1 < cx.size(); ++a)
+    for (std::size_t b = 0; b + 1 < cz.size(); ++b) {
+      const double hx = (cx[a + 1] - cx[a]) / 2, hz = (cz[b + 1] - cz[b]) / 2;
+      for (std::size_t qa = 0; qa < g.x.size(); ++qa)
+        for (std::size_t qb = 0; qb < g.x.size(); ++qb) {
+          const Vec3 x(cx[a] + hx * (1 + g.x[qa]), y, cz[b] + hz * (1 + g.x[qb]));
+          if (!body_->contains(x, 0.0)) continue;
+          const double w = g.w[qa] * g.w[qb] * hx * hz;
+          area += w;
+          points.emplace_back(body_->basis_at(x), w);
+        }
+    }
+  if (area <= 0) p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
+  auto f = p.vec3("total_force");
+  force_ = Vec3(f[0], f[1], f[2]);
+  const Vec3 t = force_ / area;
+  for (const auto& [basis, w] : points)
+    for (int c = 0; c < 3; ++c)
+      for (const auto& term : basis[c]) gen_.emplace_back(term.dof, term.weight * w * t[c]);
+}
+
+}  // namespace peribeam::cuf
