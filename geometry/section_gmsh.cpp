@@ -1,4 +1,5 @@
-// Section meshing through the gmsh C++ API (OpenCASCADE kernel). The only file that includes gmsh.h.
+// Section meshing through the gmsh C++ API (OpenCASCADE kernel). The only file that includes gmsh.h;
+// the shapes it meshes come from the catalogue (section_shapes.cpp).
 #include "geometry/section_gmsh.hpp"
 
 #include <gmsh.h>
@@ -7,14 +8,11 @@
 #include <cmath>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <unordered_map>
 
 namespace peribeam {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // gmsh is one global library state: every use holds this lock from initialize to finalize, so
 // meshes made from several threads (or tests) never share a half-built model.
@@ -40,20 +38,6 @@ class GmshSession {
  private:
   std::lock_guard<std::mutex> lock_;
 };
-
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
-void require_positive(double v, const std::string& key, const std::string& what) {
-  if (!(v > 0) || !std::isfinite(v)) throw SectionInputError(key, what + " must be positive, got " + fmt(v));
-}
-
-void require_divisions(int n, const std::string& key) {
-  if (n < 1) throw SectionInputError(key, "divisions must be at least 1, got " + std::to_string(n));
-}
 
 void require_order(int order) {
   if (order < 1 || order > 3)
@@ -131,7 +115,7 @@ SectionMesh extract_mesh(int order, const std::vector<std::pair<int, int>>& surf
             const std::size_t g = gmsh_index.at(tag);
             if (std::abs(coords[3 * g + 2]) > 1e-9 * std::max(scale, 1e-300))
               throw SectionInputError(error_key, "the section geometry must lie in the plane z = 0 of its file (a node has z = " +
-                                                     fmt(coords[3 * g + 2]) + ")");
+                                                     number_text(coords[3 * g + 2]) + ")");
             mesh.nodes.emplace_back(coords[3 * g], coords[3 * g + 1]);
           }
           cell[k] = it->second;
@@ -169,34 +153,7 @@ auto with_gmsh_errors(const std::string& key, F&& f) {
   }
 }
 
-/// A layout on a tensor grid of x and z breakpoints: cell (i, j) spans [xs[i], xs[i+1]] ×
-/// [zs[j], zs[j+1]] with nx[i] × nz[j] cells and belongs to part[j][i] (−1 = empty).
-BlockLayout grid_layout(const std::vector<double>& xs, const std::vector<int>& nx, const std::vector<double>& zs,
-                        const std::vector<int>& nz, const std::vector<std::vector<int>>& part,
-                        std::vector<std::string> names, std::map<std::string, std::vector<int>> groups) {
-  BlockLayout out;
-  for (std::size_t j = 0; j + 1 < zs.size(); ++j)
-    for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
-      if (part[j][i] < 0) continue;
-      SectionBlock b;
-      b.corners = {Eigen::Vector2d(xs[i], zs[j]), Eigen::Vector2d(xs[i + 1], zs[j]), Eigen::Vector2d(xs[i + 1], zs[j + 1]),
-                   Eigen::Vector2d(xs[i], zs[j + 1])};
-      b.nu = nx[i];
-      b.nv = nz[j];
-      b.part = part[j][i];
-      out.blocks.push_back(b);
-    }
-  out.part_names = std::move(names);
-  out.groups = std::move(groups);
-  return out;
-}
-
 }  // namespace
-
-int divisions_for(double length, double element_size) {
-  if (!(element_size > 0)) throw SectionInputError("mesh.element_size", "element size must be positive");
-  return std::max(1, static_cast<int>(std::ceil(length / element_size - 1e-9)));
-}
 
 SectionMesh mesh_blocks(const BlockLayout& layout, int order, bool verbose) {
   require_order(order);
@@ -282,182 +239,6 @@ SectionMesh mesh_blocks(const BlockLayout& layout, int order, bool verbose) {
     if (order > 1) gmsh::model::mesh::setOrder(order);
     return extract_mesh(order, surfaces, layout.part_names, layout.groups, "mesh");
   });
-}
-
-// ---- shapes as block layouts ----------------------------------------------------------------------
-
-BlockLayout rectangle_blocks(const RectangleSpec& s) {
-  require_positive(s.width, "width", "the width");
-  require_positive(s.height, "height", "the height");
-  require_divisions(s.nx, "mesh.divisions.x");
-  require_divisions(s.nz, "mesh.divisions.z");
-  return grid_layout({-s.width / 2, s.width / 2}, {s.nx}, {-s.height / 2, s.height / 2}, {s.nz}, {{0}}, {"section"}, {});
-}
-
-BlockLayout i_section_blocks(const ISectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + fmt(s.web_thickness) + " thick) must be thinner than the flanges are wide (" +
-                                                 fmt(s.flange_width) + ")");
-  if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + fmt(s.flange_thickness) + " thick leave no web in a height of " +
-                                                    fmt(s.height));
-  for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
-  require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
-  require_divisions(s.web_divisions, "mesh.divisions.web");
-  const double b = s.flange_width / 2, w = s.web_thickness / 2, h = s.height / 2, t = s.flange_thickness;
-  const auto& f = s.flange_divisions;
-  // Parts in the order of the brief: top flange (left, middle, right), web, bottom flange.
-  return grid_layout({-b, -w, w, b}, {f[0], f[1], f[2]}, {-h, -h + t, h - t, h},
-                     {s.flange_thickness_divisions, s.web_divisions, s.flange_thickness_divisions},
-                     {{4, 5, 6}, {-1, 3, -1}, {0, 1, 2}},
-                     {"top_flange_left", "top_flange_middle", "top_flange_right", "web", "bottom_flange_left",
-                      "bottom_flange_middle", "bottom_flange_right"},
-                     {{"top_flange", {0, 1, 2}}, {"bottom_flange", {4, 5, 6}}, {"flanges", {0, 1, 2, 4, 5, 6}}});
-}
-
-BlockLayout t_section_blocks(const TSectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + fmt(s.web_thickness) + " thick) must be thinner than the flange is wide (" +
-                                                 fmt(s.flange_width) + ")");
-  if (s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "a flange " + fmt(s.flange_thickness) + " thick leaves no web in a height of " +
-                                                    fmt(s.height));
-  for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
-  require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
-  require_divisions(s.web_divisions, "mesh.divisions.web");
-  const double b = s.flange_width / 2, w = s.web_thickness / 2;
-  const auto& f = s.flange_divisions;
-  return grid_layout({-b, -w, w, b}, {f[0], f[1], f[2]}, {0, s.height - s.flange_thickness, s.height},
-                     {s.web_divisions, s.flange_thickness_divisions}, {{-1, 3, -1}, {0, 1, 2}},
-                     {"flange_left", "flange_middle", "flange_right", "web"}, {{"flange", {0, 1, 2}}});
-}
-
-BlockLayout c_section_blocks(const CSectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + fmt(s.web_thickness) + " thick) must be thinner than the flanges are wide (" +
-                                                 fmt(s.flange_width) + ")");
-  if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + fmt(s.flange_thickness) + " thick leave no web in a height of " +
-                                                    fmt(s.height));
-  require_divisions(s.flange_divisions, "mesh.divisions.flange");
-  require_divisions(s.web_thickness_divisions, "mesh.divisions.web_thickness");
-  require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
-  require_divisions(s.web_divisions, "mesh.divisions.web");
-  const double h = s.height / 2, t = s.flange_thickness;
-  return grid_layout({0, s.web_thickness, s.flange_width}, {s.web_thickness_divisions, s.flange_divisions},
-                     {-h, -h + t, h - t, h}, {s.flange_thickness_divisions, s.web_divisions, s.flange_thickness_divisions},
-                     {{3, 4}, {2, -1}, {0, 1}},
-                     {"top_flange_corner", "top_flange_outstand", "web", "bottom_flange_corner", "bottom_flange_outstand"},
-                     {{"top_flange", {0, 1}}, {"bottom_flange", {3, 4}}, {"flanges", {0, 1, 3, 4}}});
-}
-
-BlockLayout l_section_blocks(const LSectionSpec& s) {
-  require_positive(s.width, "width", "the width");
-  require_positive(s.height, "height", "the height");
-  require_positive(s.thickness, "thickness", "the thickness");
-  if (s.thickness >= s.width || s.thickness >= s.height)
-    throw SectionInputError("thickness", "the legs (" + fmt(s.thickness) + " thick) must be thinner than the width (" +
-                                             fmt(s.width) + ") and the height (" + fmt(s.height) + ")");
-  require_divisions(s.horizontal_divisions, "mesh.divisions.horizontal_leg");
-  require_divisions(s.vertical_divisions, "mesh.divisions.vertical_leg");
-  require_divisions(s.thickness_divisions, "mesh.divisions.thickness");
-  return grid_layout({0, s.thickness, s.width}, {s.thickness_divisions, s.horizontal_divisions}, {0, s.thickness, s.height},
-                     {s.thickness_divisions, s.vertical_divisions}, {{0, 1}, {2, -1}},
-                     {"corner", "horizontal_leg", "vertical_leg"}, {});
-}
-
-BlockLayout box_blocks(const BoxSpec& s) {
-  require_positive(s.width, "width", "the width");
-  require_positive(s.height, "height", "the height");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange (top and bottom wall) thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web (side wall) thickness");
-  if (2 * s.web_thickness >= s.width)
-    throw SectionInputError("web_thickness", "two webs " + fmt(s.web_thickness) + " thick leave no hollow in a width of " + fmt(s.width));
-  if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + fmt(s.flange_thickness) + " thick leave no hollow in a height of " +
-                                                    fmt(s.height));
-  require_divisions(s.width_divisions, "mesh.divisions.width");
-  require_divisions(s.height_divisions, "mesh.divisions.height");
-  require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
-  require_divisions(s.web_thickness_divisions, "mesh.divisions.web_thickness");
-  const double b = s.width / 2, h = s.height / 2, tw = s.web_thickness, tf = s.flange_thickness;
-  return grid_layout({-b, -b + tw, b - tw, b}, {s.web_thickness_divisions, s.width_divisions, s.web_thickness_divisions},
-                     {-h, -h + tf, h - tf, h}, {s.flange_thickness_divisions, s.height_divisions, s.flange_thickness_divisions},
-                     {{1, 1, 1}, {2, -1, 3}, {0, 0, 0}}, {"top_flange", "bottom_flange", "left_web", "right_web"},
-                     {{"flanges", {0, 1}}, {"webs", {2, 3}}});
-}
-
-namespace {
-Eigen::Vector2d polar(double r, double degrees) {
-  const double a = degrees * kPi / 180;
-  return {r * std::cos(a), r * std::sin(a)};
-}
-void require_circumferential(int n) {
-  if (n < 4 || n % 4 != 0)
-    throw SectionInputError("mesh.divisions.circumferential",
-                            "circumferential divisions must be a positive multiple of 4, got " + std::to_string(n));
-}
-}  // namespace
-
-BlockLayout circle_blocks(const CircleSpec& s) {
-  require_positive(s.radius, "radius", "the radius");
-  require_circumferential(s.circumferential);
-  require_divisions(s.radial, "mesh.divisions.radial");
-  // O-grid: a central square of half-side 0.4 R (corners at 0.57 R) keeps the sector cells close to
-  // square for the usual circumferential/radial ratios, and avoids the singular centre of a polar grid.
-  const double q = 0.4 * s.radius;
-  const int n = s.circumferential / 4;
-  BlockLayout out;
-  out.part_names = {"section"};
-  SectionBlock core;
-  core.corners = {Eigen::Vector2d(-q, -q), Eigen::Vector2d(q, -q), Eigen::Vector2d(q, q), Eigen::Vector2d(-q, q)};
-  core.nu = core.nv = n;
-  out.blocks.push_back(core);
-  const std::array<Eigen::Vector2d, 4> sq = core.corners;
-  for (int k = 0; k < 4; ++k) {
-    // Sector below square side sq[k] → sq[k+1], rim arc from 225° + 90°k to 315° + 90°k.
-    SectionBlock b;
-    b.corners = {polar(s.radius, 225 + 90 * k), polar(s.radius, 315 + 90 * k), sq[(k + 1) % 4], sq[k]};
-    b.edges[0].arc = true;
-    b.nu = n;
-    b.nv = s.radial;
-    out.blocks.push_back(b);
-  }
-  return out;
-}
-
-BlockLayout annulus_blocks(const AnnulusSpec& s) {
-  require_positive(s.outer_radius, "outer_radius", "the outer radius");
-  require_positive(s.inner_radius, "inner_radius", "the inner radius");
-  if (s.inner_radius >= s.outer_radius)
-    throw SectionInputError("inner_radius", "the inner radius (" + fmt(s.inner_radius) + ") must be smaller than the outer radius (" +
-                                                fmt(s.outer_radius) + ")");
-  require_circumferential(s.circumferential);
-  require_divisions(s.radial, "mesh.divisions.radial");
-  BlockLayout out;
-  out.part_names = {"section"};
-  for (int k = 0; k < 4; ++k) {
-    SectionBlock b;
-    const double a0 = 90.0 * k, a1 = 90.0 * (k + 1);
-    b.corners = {polar(s.inner_radius, a0), polar(s.outer_radius, a0), polar(s.outer_radius, a1), polar(s.inner_radius, a1)};
-    b.edges[1].arc = b.edges[3].arc = true;
-    b.nu = s.radial;
-    b.nv = s.circumferential / 4;
-    out.blocks.push_back(b);
-  }
-  return out;
 }
 
 SectionMesh mesh_rectangle(const RectangleSpec& s, int order) { return mesh_blocks(rectangle_blocks(s), order); }
