@@ -6,19 +6,18 @@
 
 namespace peribeam::cuf {
 
-LineLoad::LineLoad(const ParamSet& p, BuildContext& ctx) {
+LineLoad::LineLoad(const LineLoadOptions& o, const ParamSet& p, BuildContext& ctx) {
   beam(p, ctx, "line_load");
-  const auto xz = p.reals("at");
-  const double y0 = p.real("from"), y1 = p.real("to");
+  const auto& xz = o.at;
+  const double y0 = o.from, y1 = o.to;
   if (!(y1 > y0)) p.fail("to", "'to' must be greater than 'from'");
-  auto q = p.vec3("force_per_length");
-  const Vec3 qv(q[0], q[1], q[2]);
+  const Vec3 qv(o.force_per_length[0], o.force_per_length[1], o.force_per_length[2]);
   force_ = qv * (y1 - y0);
-  const auto& o = body_->options();
-  const double le = (o.to - o.from) / o.elements;
-  const GaussRule g = gauss_legendre(o.element_order + 2);
-  for (int e = 0; e < o.elements; ++e) {
-    const double a = std::max(y0, o.from + e * le), b = std::min(y1, o.from + (e + 1) * le);
+  const BeamOptions& bo = body_->options();
+  const double le = (bo.to - bo.from) / bo.elements;
+  const GaussRule g = gauss_legendre(bo.element_order + 2);
+  for (int e = 0; e < bo.elements; ++e) {
+    const double a = std::max(y0, bo.from + e * le), b = std::min(y1, bo.from + (e + 1) * le);
     if (b <= a) continue;
     for (std::size_t k = 0; k < g.x.size(); ++k) {
       const Vec3 x(xz[0], (a + b) / 2 + (b - a) / 2 * g.x[k], xz[1]);

@@ -1,137 +1,199 @@
+// Registration of plugin cuf_beam: the cuf_beam body's options and factory (scene parameters to
+// BeamOptions), and the loads surface_traction and line_load.
+#include <variant>
+
 #include "core/build_context.hpp"
 #include "core/error.hpp"
+#include "core/options.hpp"
 #include "plugins/cuf_beam/cuf_beam.hpp"
 #include "plugins/cuf_beam/line_load.hpp"
 #include "plugins/cuf_beam/surface_traction.hpp"
 
 namespace peribeam::cuf {
 
+namespace {
+
+/// expansion {type: taylor}: TE-N.
+struct TaylorOptions {
+  static constexpr const char* type = "taylor";
+  int order = 1;
+  std::string poisson_correction = "auto";
+  template <class F>
+  void fields(F& f) {
+    f("order", order, "order N of the Taylor expansion (TE-N: (N+1)(N+2)/2 terms)").in_range(1.0, 20.0);
+    f.choice("poisson_correction", poisson_correction, {"auto", "on", "off"},
+             "decoupled normal stresses against Poisson locking (auto: on for TE-1 only)");
+  }
+  /// Whether the normal stresses are decoupled: on, or auto at TE-1.
+  bool corrected() const { return poisson_correction == "on" || (poisson_correction == "auto" && order == 1); }
+};
+
+/// expansion {type: lagrange}: LE over the section mesh's cells.
+struct LagrangeOptions {
+  static constexpr const char* type = "lagrange";
+  template <class F>
+  void fields(F&) {}
+};
+
+/// axis: the span of y and its elements.
+struct AxisOptions {
+  double from = 0, to = 0;  ///< length
+  int elements = 10;
+  int element_order = 3;
+  AxialIntegration integration = AxialIntegration::full;
+  template <class F>
+  void fields(F& f) {
+    f("from", from, "y of the first end").with_unit("length").require();
+    f("to", to, "y of the second end").with_unit("length").require();
+    f("elements", elements, "number of beam elements (equal lengths)").in_range(1.0, 1e6);
+    f.choice("element", element_order, {{"B2", 1}, {"B3", 2}, {"B4", 3}},
+             "beam element: B2 (linear), B3 (quadratic), B4 (cubic)");
+    f.choice("integration", integration,
+             {{"full", AxialIntegration::full},
+              {"selective", AxialIntegration::selective},
+              {"reduced", AxialIntegration::reduced}},
+             "axial integration: full, selective (reduced for all but ∫N'N'; cures shear locking of slender B2/B3) or "
+             "reduced");
+  }
+};
+
+/// The ends of a span of y that start and end on element boundaries.
+template <class F>
+void span_fields(F& f, double& from, double& to) {
+  f("from", from, "start of the span (an element boundary)").with_unit("length").require();
+  f("to", to, "end of the span (an element boundary)").with_unit("length").require();
+}
+
+/// remove: section parts absent over a span.
+struct RemoveOptions {
+  std::vector<std::string> parts;
+  double from = 0, to = 0;  ///< length
+  template <class F>
+  void fields(F& f) {
+    f("parts", parts, "section parts or groups removed").items(1, 1000).require();
+    span_fields(f, from, to);
+  }
+};
+
+/// part_materials: the material of some section parts.
+struct PartMaterialOptions {
+  std::vector<std::string> parts;
+  std::string material;
+  template <class F>
+  void fields(F& f) {
+    f("parts", parts, "section parts or groups").items(1, 1000).require();
+    f.reference("material", material, "material", "isotropic material of those parts").require();
+  }
+};
+
+/// kinematic_only: a span without beam stiffness.
+struct SpanOptions {
+  double from = 0, to = 0;  ///< length
+  template <class F>
+  void fields(F& f) {
+    span_fields(f, from, to);
+  }
+};
+
+/// Parameters of the cuf_beam body.
+struct CufBeamOptions {
+  std::string section, material;
+  std::variant<TaylorOptions, LagrangeOptions> expansion;
+  AxisOptions axis;
+  std::vector<RemoveOptions> remove;
+  std::vector<PartMaterialOptions> part_materials;
+  std::vector<SpanOptions> kinematic_only;
+  template <class F>
+  void fields(F& f) {
+    f.reference("section", section, "section", "cross-section (a meshed section)").require();
+    f.reference("material", material, "material", "material").require();
+    // A scene names its expansion's type: no default type (ParamSpec::require keeps variant_default).
+    f("expansion", expansion, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)")
+        .require()
+        .variant_default.clear();
+    f("axis", axis, "the beam axis along y and its elements").require();
+    f("remove", remove, "spans where section parts are absent (variable section, e.g. where a PD subdomain lies)");
+    f("part_materials", part_materials,
+      "materials of some section parts (the rest take `material`), e.g. a stiff web: [{parts: [web], material: "
+      "steel}]; later entries win");
+    f("kinematic_only", kinematic_only,
+      "spans where the beam keeps its dofs but adds no stiffness: a coupled PD block covering the whole section "
+      "there carries the load, and the beam only the coupling's kinematics (no stiffness counted twice where beam "
+      "and block overlap)");
+  }
+};
+
+/// The beam `o` describes; `p` (its validated parameters) locates what the options alone cannot check.
+std::shared_ptr<Body> make_cuf_beam(const CufBeamOptions& o, const ParamSet& p, BuildContext& ctx) {
+  auto sec = ctx.section<MeshedSection>(p, "section", "meshed section");
+  BeamOptions b;
+  if (const auto* te = std::get_if<TaylorOptions>(&o.expansion)) {
+    b.expansion = ExpansionKind::taylor;
+    b.taylor_order = te->order;
+    b.poisson_correction = te->corrected();
+  } else {
+    b.expansion = ExpansionKind::lagrange;
+  }
+  b.from = o.axis.from;
+  b.to = o.axis.to;
+  if (!(b.to > b.from)) p.object("axis").fail("to", "'to' must be greater than 'from'");
+  b.elements = o.axis.elements;
+  b.element_order = o.axis.element_order;
+  b.integration = o.axis.integration;
+  const auto& removes = p.objects("remove");  // each entry's parameters, to locate its errors
+  for (std::size_t k = 0; k < o.remove.size(); ++k) {
+    Removal rem;
+    for (const auto& part : o.remove[k].parts) {
+      auto ids = sec->mesh.parts_named(part);
+      if (ids.empty()) {
+        std::string all;
+        for (const auto& n : sec->mesh.part_names) all += " " + n;
+        for (const auto& [g, ids2] : sec->mesh.groups) all += " " + g;
+        removes[k]->fail("parts", "section '" + o.section + "' has no part '" + part + "' (parts:" + all + ")");
+      }
+      rem.parts.insert(rem.parts.end(), ids.begin(), ids.end());
+    }
+    rem.from = o.remove[k].from;
+    rem.to = o.remove[k].to;
+    b.removals.push_back(rem);
+  }
+  for (const auto& span : o.kinematic_only) b.kinematic_only.emplace_back(span.from, span.to);
+  const auto& part_materials = p.objects("part_materials");
+  for (std::size_t k = 0; k < o.part_materials.size(); ++k) {
+    const Material& mat = ctx.material(*part_materials[k], "material");
+    for (const auto& part : o.part_materials[k].parts) {
+      auto ids = sec->mesh.parts_named(part);
+      if (ids.empty())
+        part_materials[k]->fail("parts", "section '" + o.section + "' has no part or group '" + part + "'");
+      for (int id : ids) {
+        if (b.part_material.size() <= static_cast<std::size_t>(id)) b.part_material.resize(id + 1, nullptr);
+        b.part_material[id] = &mat;
+      }
+    }
+  }
+  auto mesh = std::shared_ptr<const SectionMesh>(sec, &sec->mesh);
+  try {
+    return std::make_shared<CufBeam>(mesh, ctx.material(p, "material"), b);
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    p.fail("", "body '" + p.name + "': " + e.message());
+  }
+}
+
+}  // namespace
+
 void register_plugin(Registry& reg) {
-  {
-    Schema s;
-    s.required("section", ParamType::reference, "cross-section (a meshed section)").ref_kind = "section";
-    s.required("material", ParamType::reference, "material").ref_kind = "material";
-    auto& ex = s.add("expansion", ParamType::variant, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)");
-    ex.required = true;
-    auto te = std::make_shared<Schema>();
-    te->optional("order", ParamType::integer, 1L, "order N of the Taylor expansion (TE-N: (N+1)(N+2)/2 terms)").in_range(1.0, 20.0);
-    te->optional("poisson_correction", ParamType::choice, std::string("auto"),
-                 "decoupled normal stresses against Poisson locking (auto: on for TE-1 only)")
-        .choices = {"auto", "on", "off"};
-    ex.variants["taylor"] = te;
-    ex.variants["lagrange"] = std::make_shared<Schema>();
-    auto& axis = s.add("axis", ParamType::object, "the beam axis along y and its elements");
-    axis.required = true;
-    axis.nested = std::make_shared<Schema>();
-    axis.nested->required("from", ParamType::real, "y of the first end").with_unit("length");
-    axis.nested->required("to", ParamType::real, "y of the second end").with_unit("length");
-    axis.nested->optional("elements", ParamType::integer, 10L, "number of beam elements (equal lengths)").in_range(1.0, 1e6);
-    axis.nested->optional("element", ParamType::choice, std::string("B4"), "beam element: B2 (linear), B3 (quadratic), B4 (cubic)")
-        .choices = {"B2", "B3", "B4"};
-    axis.nested->optional("integration", ParamType::choice, std::string("full"),
-                          "axial integration: full, selective (reduced for all but ∫N'N'; cures shear locking of slender B2/B3) or reduced")
-        .choices = {"full", "selective", "reduced"};
-    auto& rm = s.optional("remove", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                          "spans where section parts are absent (variable section, e.g. where a PD subdomain lies)");
-    rm.nested = std::make_shared<Schema>();
-    rm.nested->required("parts", ParamType::strings, "section parts or groups removed").items(1, 1000);
-    rm.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
-    rm.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
-    auto& pmat = s.optional("part_materials", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                            "materials of some section parts (the rest take `material`), e.g. a stiff web: "
-                            "[{parts: [web], material: steel}]; later entries win");
-    pmat.nested = std::make_shared<Schema>();
-    pmat.nested->required("parts", ParamType::strings, "section parts or groups").items(1, 1000);
-    pmat.nested->required("material", ParamType::reference, "isotropic material of those parts").ref_kind = "material";
-    auto& ko = s.optional("kinematic_only", ParamType::objects, std::vector<std::shared_ptr<ParamSet>>{},
-                          "spans where the beam keeps its dofs but adds no stiffness: a coupled PD block covering the "
-                          "whole section there carries the load, and the beam only the coupling's kinematics (no "
-                          "stiffness counted twice where beam and block overlap)");
-    ko.nested = std::make_shared<Schema>();
-    ko.nested->required("from", ParamType::real, "start of the span (an element boundary)").with_unit("length");
-    ko.nested->required("to", ParamType::real, "end of the span (an element boundary)").with_unit("length");
-    reg.add_type<Body>(
-        Kind::body, "cuf_beam", "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions", s,
-        [](const ParamSet& p, BuildContext& ctx) {
-          auto sec = ctx.section<MeshedSection>(p, "section", "meshed section");
-          const ParamSet& ex = p.object("expansion");
-          const ParamSet& ax = p.object("axis");
-          BeamOptions o;
-          o.expansion = ex.type == "lagrange" ? ExpansionKind::lagrange : ExpansionKind::taylor;
-          if (o.expansion == ExpansionKind::taylor) {
-            o.taylor_order = static_cast<int>(ex.integer("order"));
-            const std::string& pc = ex.string("poisson_correction");
-            o.poisson_correction = pc == "on" || (pc == "auto" && o.taylor_order == 1);
-          }
-          o.from = ax.real("from");
-          o.to = ax.real("to");
-          if (!(o.to > o.from)) ax.fail("to", "'to' must be greater than 'from'");
-          o.elements = static_cast<int>(ax.integer("elements"));
-          const std::string& el = ax.string("element");
-          o.element_order = el == "B2" ? 1 : el == "B3" ? 2 : 3;
-          const std::string& in = ax.string("integration");
-          o.integration = in == "selective" ? AxialIntegration::selective
-                          : in == "reduced" ? AxialIntegration::reduced
-                                            : AxialIntegration::full;
-          for (const auto& r : p.objects("remove")) {
-            Removal rem;
-            for (const auto& part : r->strings("parts")) {
-              auto ids = sec->mesh.parts_named(part);
-              if (ids.empty()) {
-                std::string all;
-                for (const auto& n : sec->mesh.part_names) all += " " + n;
-                for (const auto& [g, ids2] : sec->mesh.groups) all += " " + g;
-                r->fail("parts", "section '" + p.string("section") + "' has no part '" + part + "' (parts:" + all + ")");
-              }
-              rem.parts.insert(rem.parts.end(), ids.begin(), ids.end());
-            }
-            rem.from = r->real("from");
-            rem.to = r->real("to");
-            o.removals.push_back(rem);
-          }
-          for (const auto& r : p.objects("kinematic_only")) o.kinematic_only.emplace_back(r->real("from"), r->real("to"));
-          for (const auto& r : p.objects("part_materials")) {
-            const Material& mat = ctx.material(*r, "material");
-            for (const auto& part : r->strings("parts")) {
-              auto ids = sec->mesh.parts_named(part);
-              if (ids.empty()) r->fail("parts", "section '" + p.string("section") + "' has no part or group '" + part + "'");
-              for (int id : ids) {
-                if (o.part_material.size() <= static_cast<std::size_t>(id)) o.part_material.resize(id + 1, nullptr);
-                o.part_material[id] = &mat;
-              }
-            }
-          }
-          auto mesh = std::shared_ptr<const SectionMesh>(sec, &sec->mesh);
-          try {
-            return std::make_shared<CufBeam>(mesh, ctx.material(p, "material"), o);
-          } catch (const InputError& e) {
-            if (!e.where().file.empty()) throw;
-            p.fail("", "body '" + p.name + "': " + e.message());
-          }
-        });
-  }
-  {
-    Schema s;
-    s.required("body", ParamType::reference, "the beam").ref_kind = "body";
-    s.required("y", ParamType::real, "the section plane y = const carrying the traction").with_unit("length");
-    auto& patch = s.add("patch", ParamType::object, "rectangle of the plane: x and z ranges (absent: the whole section)");
-    patch.nested = std::make_shared<Schema>();
-    patch.nested->add("x", ParamType::interval, "x range [min, max]").with_unit("length");
-    patch.nested->add("z", ParamType::interval, "z range [min, max]").with_unit("length");
-    s.required("total_force", ParamType::vec3, "resultant force, spread uniformly over the patch area").with_unit("force");
-    reg.add_type<Load>(Kind::load, "surface_traction", "uniform traction over a patch of a beam section plane", s,
-                       [](const ParamSet& p, BuildContext& c) { return std::make_shared<SurfaceTraction>(p, c); });
-  }
-  {
-    Schema s;
-    s.required("body", ParamType::reference, "the beam").ref_kind = "body";
-    s.required("at", ParamType::reals, "section point [x, z] of the load line").with_unit("length").items(2, 2);
-    s.required("from", ParamType::real, "start of the loaded span").with_unit("length");
-    s.required("to", ParamType::real, "end of the loaded span").with_unit("length");
-    s.required("force_per_length", ParamType::vec3, "force per unit length").with_unit("force/length");
-    reg.add_type<Load>(Kind::load, "line_load", "distributed force along the beam axis at a section point", s,
-                       [](const ParamSet& p, BuildContext& c) { return std::make_shared<LineLoad>(p, c); });
-  }
+  add_options<Body, CufBeamOptions>(
+      reg, Kind::body, "cuf_beam", "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions",
+      make_cuf_beam);
+  add_options<Load, SurfaceTractionOptions>(
+      reg, Kind::load, "surface_traction", "uniform traction over a patch of a beam section plane",
+      [](const SurfaceTractionOptions& o, const ParamSet& p, BuildContext& c) {
+        return std::make_shared<SurfaceTraction>(o, p, c);
+      });
+  add_options<Load, LineLoadOptions>(
+      reg, Kind::load, "line_load", "distributed force along the beam axis at a section point",
+      [](const LineLoadOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<LineLoad>(o, p, c); });
 }
 
 }  // namespace peribeam::cuf

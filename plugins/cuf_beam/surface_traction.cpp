@@ -6,19 +6,16 @@
 
 namespace peribeam::cuf {
 
-SurfaceTraction::SurfaceTraction(const ParamSet& p, BuildContext& ctx) {
+SurfaceTraction::SurfaceTraction(const SurfaceTractionOptions& o, const ParamSet& p, BuildContext& ctx) {
   beam(p, ctx, "surface_traction");
-  const double y = p.real("y");
+  const double y = o.y;
   const SectionMesh& m = body_->mesh();
   Eigen::Vector2d lo = m.nodes[0], hi = lo;
   for (const auto& n : m.nodes) lo = lo.cwiseMin(n), hi = hi.cwiseMax(n);
   std::array<double, 2> xr{lo[0], hi[0]}, zr{lo[1], hi[1]};
-  if (p.has("patch")) {
-    const ParamSet& patch = p.object("patch");
-    if (patch.has("x")) xr = patch.interval("x");
-    if (patch.has("z")) zr = patch.interval("z");
-    if (xr[0] == xr[1] || zr[0] == zr[1]) p.fail("patch", "the patch has no area");
-  }
+  if (o.patch.x) xr = {o.patch.x->lo, o.patch.x->hi};
+  if (o.patch.z) zr = {o.patch.z->lo, o.patch.z->hi};
+  if (xr[0] == xr[1] || zr[0] == zr[1]) p.fail("patch", "the patch has no area");
   // Split the patch at the node coordinates inside it so that (on structured meshes) every
   // sub-rectangle lies in one cell and Gauss quadrature is exact there.
   auto cuts = [](double a, double b, const std::vector<double>& coords) {
@@ -46,8 +43,7 @@ SurfaceTraction::SurfaceTraction(const ParamSet& p, BuildContext& ctx) {
         }
     }
   if (area <= 0) p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
-  auto f = p.vec3("total_force");
-  force_ = Vec3(f[0], f[1], f[2]);
+  force_ = Vec3(o.total_force[0], o.total_force[1], o.total_force[2]);
   const Vec3 t = force_ / area;
   for (const auto& [basis, w] : points)
     for (int c = 0; c < 3; ++c)

@@ -124,7 +124,6 @@ class Divisions {
     d_.fields(v);
   }
   /// The counts: 0 (an empty list) where computed from the element size.
-  const D& operator*() const { return d_; }
   const D* operator->() const { return &d_; }
   /// `count` over `length`: as given, or from the element size when 0.
   int operator()(int count, double length) const { return count > 0 ? count : divisions_for(length, *size_); }

@@ -140,7 +140,9 @@ TEST(CufBeam, UniformStrainPatchTest) {
   for (auto d : le->dofs_in(tip, {true, true, true})) is_end[d] = 1;
   for (auto d : root_dofs) is_end[d] = 1;
   for (std::size_t d = 0; d < le->dof_count(); ++d)
-    if (!is_end[d]) EXPECT_NEAR(f[d], 0.0, 1e-8 * 210000 * eps * 200) << "dof " << d;
+    if (!is_end[d]) {
+      EXPECT_NEAR(f[d], 0.0, 1e-8 * 210000 * eps * 200) << "dof " << d;
+    }
   for (auto d : tip_dofs) end_force += f[d];
   EXPECT_NEAR(end_force, 210000 * eps * 200, 1e-8 * 210000 * eps * 200);  // σyy·A, A = 10·20
 }

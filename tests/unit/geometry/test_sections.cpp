@@ -499,6 +499,29 @@ sections:
   EXPECT_NEAR(f->properties.area, 56, 1e-9);
 }
 
+// Requirement: with an element size, the flange counts of an I-section not written out are computed
+// from it (ceil(19/4) = 5 beside the web, 1 over it and through the flanges) while a written count
+// stays; written flange counts must be whole numbers.
+TEST(SectionPlugin, ElementSizeFillsFlangeCounts) {
+  auto s = make_from_scene(R"(
+sections:
+  i: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47,
+      mesh: {element_size: 4, divisions: {web: 2}}}
+)",
+                           "i");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->mesh.cells.size(), 2u * 11 + 2);  // two flanges of 5 + 1 + 5 cells, the web's 2
+  try {
+    make_from_scene("sections:\n  i: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, "
+                    "height: 47,\n      mesh: {element_size: 4, divisions: {flange: [3, 1.5, 3]}}}\n",
+                    "i");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.yaml:3:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("whole numbers"), std::string::npos) << e.what();
+  }
+}
+
 // Requirement: geometry errors found by the plugin point at the scene line of the offending value.
 TEST(SectionPlugin, ErrorsAreLocated) {
   try {
