@@ -14,6 +14,7 @@ namespace peribeam::cuf {
 /// A load on a CufBeam held as (body-local dof, generalized force) pairs.
 class BeamLoad : public Load {
  public:
+  /// Adds the generalized forces to the beam's dofs.
   void apply(ForceSink& sink) const override {
     for (const auto& [dof, v] : gen_) sink.add(*body_, dof, v);
   }

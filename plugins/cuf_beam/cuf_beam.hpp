@@ -21,6 +21,8 @@ namespace peribeam::cuf {
 /// its stiffness is given per beam element (TE) or per (beam element, section cell) (LE).
 class CufBeam : public Body {
  public:
+  /// A beam over `mesh` of `material` (the parts' own materials in options.part_material);
+  /// throws InputError for impossible options (spans off element boundaries, no cells left, ...).
   CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& material, BeamOptions options);
 
   std::size_t node_count() const override { return node_pairs_.size(); }
@@ -54,7 +56,9 @@ class CufBeam : public Body {
   const Expansion& expansion() const { return *expansion_; }
   /// Beam elements kept (with at least one active cell) out of options().elements.
   int kept_elements() const;
+  /// What the beam was built from.
   const BeamOptions& options() const { return opt_; }
+  /// The section mesh (its cells carry the section integrals; LE: its nodes are the terms).
   const SectionMesh& mesh() const { return *mesh_; }
   /// Constitutive matrix of the body's material (with the Poisson correction when on); section
   /// cell c uses constitutive(cell) (part_materials).
