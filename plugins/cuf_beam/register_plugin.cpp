@@ -107,10 +107,8 @@ struct CufBeamOptions {
   void fields(F& f) {
     f.reference("section", section, "section", "cross-section (a meshed section)").require();
     f.reference("material", material, "material", "material").require();
-    // A scene names its expansion's type: no default type (ParamSpec::require keeps variant_default).
     f("expansion", expansion, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)")
-        .require()
-        .variant_default.clear();
+        .require();
     f("axis", axis, "the beam axis along y and its elements").require();
     f("remove", remove, "spans where section parts are absent (variable section, e.g. where a PD subdomain lies)");
     f("part_materials", part_materials,
