@@ -25,8 +25,8 @@ int main(int argc, char** argv) {
   Kernel kernel;
   register_builtin_plugins(kernel.registry());
   const auto out = std::filesystem::temp_directory_path() / "peribeam_bench_cuf";
-  std::printf("%-16s %7s %9s %9s %9s %9s %9s %9s %9s %11s\n", "scene", "dofs", "total[s]", "parse", "geometry",
-              "build", "assemble", "solve", "output", "asm/elem[us]");
+  std::printf("%-16s %7s %9s %9s %9s %9s %9s %9s %9s %11s\n", "scene", "dofs", "total[s]", "parse", "geometry", "build",
+              "assemble", "solve", "output", "asm/elem[us]");
   for (const auto& file : scenes) {
     std::map<std::string, std::vector<double>> t;
     long dofs = 0;
@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
       std::sort(v.begin(), v.end());
       return v[v.size() / 2];
     };
-    std::printf("%-16s %7ld %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %11.2f\n",
-                std::filesystem::path(file).stem().c_str(), dofs, med("total"), med("parse"), med("geometry"),
-                med("build"), med("constrain") + med("assemble"), med("solve"), med("output"), 1e6 * med("per_element"));
+    std::printf("%-16s %7ld %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %11.2f\n", std::filesystem::path(file).stem().c_str(),
+                dofs, med("total"), med("parse"), med("geometry"), med("build"), med("constrain") + med("assemble"),
+                med("solve"), med("output"), 1e6 * med("per_element"));
   }
   std::filesystem::remove_all(out);
   return 0;

@@ -6,9 +6,9 @@
 // CG runs with the bond-factor preconditioner (to 1e-10) and Jacobi (to 1e-8); --ichol adds incomplete
 // Cholesky (≈ 9 min on the full block).
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 #include "core/assembly.hpp"
@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
   asm_.build_pattern();
   const double t_pattern = now() - t, c_pattern = cpu() - c;
   Eigen::VectorXd f(static_cast<Eigen::Index>(dofs.free_count()));
-  for (std::size_t e = 0; e < dofs.free_count(); ++e) f[static_cast<Eigen::Index>(e)] = f_all[static_cast<Eigen::Index>(dofs.global_of_equation(long(e)))];
+  for (std::size_t e = 0; e < dofs.free_count(); ++e)
+    f[static_cast<Eigen::Index>(e)] = f_all[static_cast<Eigen::Index>(dofs.global_of_equation(long(e)))];
   t = now();
   c = cpu();
   asm_.fill(f);
@@ -131,9 +132,10 @@ int main(int argc, char** argv) {
     }
     uz /= double(tip_ids.size());
     tip_uz = uz;
-    std::printf("%-8s factor/setup %8.3f s, solve %8.3f s, total %8.3f s, residual %.2e, iterations %ld, factor %.0f MiB, mean tip u_z %.6e mm\n",
-                name, st.factor_seconds, st.solve_seconds, st.factor_seconds + st.solve_seconds, st.residual, st.iterations,
-                st.factor_mib, uz);
+    std::printf(
+        "%-8s factor/setup %8.3f s, solve %8.3f s, total %8.3f s, residual %.2e, iterations %ld, factor %.0f MiB, mean tip u_z %.6e mm\n",
+        name, st.factor_seconds, st.solve_seconds, st.factor_seconds + st.solve_seconds, st.residual, st.iterations,
+        st.factor_mib, uz);
     if (st.factor_flops > 0)
       std::printf("         of which analysis %.3f s; factor nonzeros %.4g, %.4g Gflop (%.2f Gflop/s)\n", st.analyze_seconds,
                   st.factor_nnz, st.factor_flops * 1e-9, st.factor_flops * 1e-9 / (st.factor_seconds - st.analyze_seconds));
@@ -169,7 +171,8 @@ int main(int argc, char** argv) {
       try {
         SolveStats st = s->solve(k, Storage::upper, f, x);
         report((std::string("cg/") + pc).c_str(), st, x);
-        if (t_aux > 0) std::printf("         with the operator's assembly: %.3f s\n", t_aux + st.factor_seconds + st.solve_seconds);
+        if (t_aux > 0)
+          std::printf("         with the operator's assembly: %.3f s\n", t_aux + st.factor_seconds + st.solve_seconds);
         if (direct) std::printf("         tip u_z relative to the direct solve: %.2e\n", tip_uz / direct_uz - 1);
       } catch (const std::exception& e) {
         std::printf("cg/%s failed: %s\n", pc, e.what());

@@ -15,7 +15,7 @@ namespace peribeam {
 struct BuildContext {
   std::filesystem::path scene_dir;  ///< relative file names in the scene are resolved here
   bool show_progress = false;
-  int verbosity = 1;                ///< 0 quiet, 1 normal, 2 verbose
+  int verbosity = 1;  ///< 0 quiet, 1 normal, 2 verbose
   std::map<std::string, std::shared_ptr<Material>> materials;
   std::map<std::string, std::shared_ptr<Section>> sections;
   std::map<std::string, std::shared_ptr<Body>> bodies;

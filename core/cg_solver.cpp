@@ -4,10 +4,10 @@
 
 #include <chrono>
 
+#include "core/cholmod_factor.hpp"
 #include "core/linear_solver.hpp"
 #include "core/solver_checks.hpp"
 #include "core/stage_timer.hpp"
-#include "core/cholmod_factor.hpp"
 
 namespace peribeam {
 
@@ -20,11 +20,17 @@ using Clock = std::chrono::steady_clock;
 struct FactorPreconditioner {
   CholmodFactor* factor = nullptr;
   template <class M>
-  FactorPreconditioner& analyzePattern(const M&) { return *this; }
+  FactorPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
   template <class M>
-  FactorPreconditioner& factorize(const M&) { return *this; }
+  FactorPreconditioner& factorize(const M&) {
+    return *this;
+  }
   template <class M>
-  FactorPreconditioner& compute(const M&) { return *this; }
+  FactorPreconditioner& compute(const M&) {
+    return *this;
+  }
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return factor->solve(r); }
   Eigen::ComputationInfo info() const { return factor ? Eigen::Success : Eigen::InvalidInput; }
 };
@@ -56,8 +62,8 @@ class CgSolver : public LinearSolver {
     x = cg.solve(b);
     st.iterations = cg.iterations();
     // A residual stalled on its round-off floor is no failure (see check_accuracy).
-    const bool converged = cg.info() == Eigen::Success ||
-                           (x.allFinite() && backward_error(a, Storage::upper, x, b) <= kRoundoffBackwardError);
+    const bool converged =
+        cg.info() == Eigen::Success || (x.allFinite() && backward_error(a, Storage::upper, x, b) <= kRoundoffBackwardError);
     const double estimated_error = cg.error();
     // CG updates its residual recursively; on ill-conditioned systems (slender beams, coupled
     // models) that drifts from b − A x. Restart from the true residual while it is above what
@@ -81,8 +87,7 @@ class CgSolver : public LinearSolver {
                            "); the matrix may be singular (missing constraint?) or badly conditioned");
   }
 
-  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
-                   Eigen::VectorXd& x) override {
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);
@@ -108,8 +113,7 @@ class CgSolver : public LinearSolver {
       // CHOLMOD's messages say "cholmod: the matrix ..."; here the matrix is P, not the system.
       auto about_p = [](const std::string& m) {
         const std::string from = "cholmod: the matrix";
-        return "cg/bond_factor: the preconditioner operator P" +
-               (m.rfind(from, 0) == 0 ? m.substr(from.size()) : ": " + m);
+        return "cg/bond_factor: the preconditioner operator P" + (m.rfind(from, 0) == 0 ? m.substr(from.size()) : ": " + m);
       };
       try {
         factor.factor(auxiliary_, "auto", 1e-15, pst);
@@ -129,7 +133,9 @@ class CgSolver : public LinearSolver {
       st.factor_mib = pst.factor_mib;
       st.rcond = pst.rcond;
     } else if (preconditioner_ == "ichol") {
-      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<SparseIndex>>> cg;
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper,
+                               Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<SparseIndex>>>
+          cg;
       run(cg, *a, b, x, st);
       st.factor_mib = static_cast<double>(a->nonZeros()) * 16 / (1024.0 * 1024.0);
     } else {
@@ -151,8 +157,7 @@ class CgSolver : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
-                                             long max_iterations) {
+std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance, long max_iterations) {
   return std::make_unique<CgSolver>(preconditioner, rel_tolerance, max_iterations);
 }
 

@@ -70,7 +70,8 @@ struct CholmodFactor::Impl {
                                     std::to_string(orig) + ")",
                                 orig);
     }
-    if (c_.status < CHOLMOD_OK) throw NumericalError("cholmod: factorization failed (status " + std::to_string(c_.status) + ")");
+    if (c_.status < CHOLMOD_OK)
+      throw NumericalError("cholmod: factorization failed (status " + std::to_string(c_.status) + ")");
     // CHOLMOD's estimate is (min diag L / max diag L)²: cheap and rough, reported so
     // that ill-conditioned (slender, high-order, high-contrast) models show how close they are.
     const double rcond = cholmod_l_rcond(l_, &c_);
@@ -90,7 +91,8 @@ struct CholmodFactor::Impl {
           }
       }
       throw SingularMatrixError("cholmod: the matrix is numerically singular (rcond estimate " + sci(rcond) +
-                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) + ")",
+                                    (where >= 0 ? ", smallest pivot at equation " + std::to_string(where) : std::string()) +
+                                    ")",
                                 where);
     }
     st.factor_nnz = c_.lnz;
@@ -117,7 +119,6 @@ struct CholmodFactor::Impl {
   cholmod_common c_;
   cholmod_factor* l_ = nullptr;
 };
-
 
 CholmodFactor::CholmodFactor() : impl_(std::make_unique<Impl>()) {}
 CholmodFactor::~CholmodFactor() = default;

@@ -2,10 +2,10 @@
 // we need its statistics: factor size, memory, the failing pivot, rcond.
 #include <chrono>
 
+#include "core/cholmod_factor.hpp"
 #include "core/linear_solver.hpp"
 #include "core/solver_checks.hpp"
 #include "core/stage_timer.hpp"
-#include "core/cholmod_factor.hpp"
 
 namespace peribeam {
 
@@ -19,8 +19,7 @@ class CholmodSolver : public LinearSolver {
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cholmod"; }
 
-  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
-                   Eigen::VectorXd& x) override {
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);

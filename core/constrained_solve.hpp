@@ -9,7 +9,6 @@
 
 namespace peribeam {
 
-
 /// The solution of a constrained system.
 struct ConstrainedSolution {
   Eigen::VectorXd u;           ///< every global dof (fixed ones hold their prescribed values)

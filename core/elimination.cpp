@@ -1,7 +1,7 @@
 #include "core/elimination.hpp"
 
-#include <algorithm>
 #include <omp.h>
+#include <algorithm>
 
 #include "core/error.hpp"
 

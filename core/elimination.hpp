@@ -31,8 +31,8 @@ class Elimination {
 
   /// A reduced symmetric operator, and the blocks of the original that the right-hand side needs.
   struct Reduced {
-    SparseMatrix upper;      ///< Tᵀ A T = A_RR + Wᵀ A_SR + A_RS W + Wᵀ A_SS W, upper triangle (|R| × |R|)
-    SparseMatrix a_sr, a_ss; ///< A_SR (|S| × |R|) and A_SS, kept only when asked for
+    SparseMatrix upper;       ///< Tᵀ A T = A_RR + Wᵀ A_SR + A_RS W + Wᵀ A_SS W, upper triangle (|R| × |R|)
+    SparseMatrix a_sr, a_ss;  ///< A_SR (|S| × |R|) and A_SS, kept only when asked for
   };
   /// Reduces A given as its upper triangle over the n equations.
   Reduced reduce(const SparseMatrix& upper, bool keep_blocks) const;

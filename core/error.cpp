@@ -10,8 +10,6 @@ std::string SourceLocation::str() const {
 InputError::InputError(const std::string& message) : std::runtime_error(message), message_(message) {}
 
 InputError::InputError(const SourceLocation& where, const std::string& message)
-    : std::runtime_error(where.file.empty() ? message : where.str() + ": " + message),
-      where_(where),
-      message_(message) {}
+    : std::runtime_error(where.file.empty() ? message : where.str() + ": " + message), where_(where), message_(message) {}
 
 }  // namespace peribeam

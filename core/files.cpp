@@ -36,8 +36,7 @@ void prepare_output_dir(const std::filesystem::path& dir) {
     throw InputError("output folder '" + dir.string() + "' exists and is not a folder");
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError("cannot create output folder '" + dir.string() + "': " + ec.message());
-  if (access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError("output folder '" + dir.string() + "' is not writable");
+  if (access(dir.c_str(), W_OK | X_OK) != 0) throw InputError("output folder '" + dir.string() + "' is not writable");
 }
 
 double peak_rss_mib() {

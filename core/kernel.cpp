@@ -4,8 +4,7 @@
 
 namespace peribeam {
 
-std::shared_ptr<const Scene> Kernel::load(const std::filesystem::path& file,
-                                          const std::vector<Override>& overrides) const {
+std::shared_ptr<const Scene> Kernel::load(const std::filesystem::path& file, const std::vector<Override>& overrides) const {
   return std::make_shared<const Scene>(load_scene(file, overrides, registry_));
 }
 

@@ -11,19 +11,19 @@ namespace peribeam {
 
 /// What a solve cost and how good it is.
 struct SolveStats {
-  std::string solver;           ///< "cholmod", "umfpack", "cg"
+  std::string solver;  ///< "cholmod", "umfpack", "cg"
   std::size_t unknowns = 0;
-  std::size_t matrix_nnz = 0;   ///< stored nonzeros of the matrix handed in
-  double residual = 0;          ///< ‖A x − b‖ / ‖b‖ (0 when b = 0 and x = 0)
-  double backward_error = 0;    ///< ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞): what a stable direct solver keeps near ε
-  double factor_seconds = 0;    ///< analysis + factorization (or preconditioner set-up)
-  double analyze_seconds = 0;   ///< of which: ordering and symbolic analysis (direct solvers)
-  double factor_flops = 0;      ///< floating-point operations of the numeric factorization (CHOLMOD's count)
-  double solve_seconds = 0;     ///< triangular solves (or iterations)
-  double factor_nnz = 0;        ///< nonzeros of the factor(s); 0 for CG
-  double factor_mib = 0;        ///< memory of the factor(s) in MiB (CG: preconditioner)
-  long iterations = 0;          ///< CG iterations; 0 for direct solvers
-  double rcond = 0;             ///< reciprocal condition estimate from the factor (CHOLMOD, UMFPACK); 0 for CG
+  std::size_t matrix_nnz = 0;  ///< stored nonzeros of the matrix handed in
+  double residual = 0;         ///< ‖A x − b‖ / ‖b‖ (0 when b = 0 and x = 0)
+  double backward_error = 0;  ///< ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞): what a stable direct solver keeps near ε
+  double factor_seconds = 0;   ///< analysis + factorization (or preconditioner set-up)
+  double analyze_seconds = 0;  ///< of which: ordering and symbolic analysis (direct solvers)
+  double factor_flops = 0;     ///< floating-point operations of the numeric factorization (CHOLMOD's count)
+  double solve_seconds = 0;    ///< triangular solves (or iterations)
+  double factor_nnz = 0;       ///< nonzeros of the factor(s); 0 for CG
+  double factor_mib = 0;       ///< memory of the factor(s) in MiB (CG: preconditioner)
+  long iterations = 0;         ///< CG iterations; 0 for direct solvers
+  double rcond = 0;            ///< reciprocal condition estimate from the factor (CHOLMOD, UMFPACK); 0 for CG
 };
 
 /// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.
@@ -45,8 +45,7 @@ const char* to_string(ConstraintMethod m);
 class LinearSolver : public SceneObject {
  public:
   /// Solves A x = b. `a` is symmetric stored as its upper triangle (Storage::upper) or general.
-  virtual SolveStats solve(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b,
-                           Eigen::VectorXd& x) = 0;
+  virtual SolveStats solve(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   /// True when the method handles symmetric indefinite (saddle-point) systems.
   virtual bool handles_indefinite() const = 0;
   /// How this solver wants couplings enforced (a solver's scene parameters may choose).
@@ -76,16 +75,14 @@ std::unique_ptr<LinearSolver> make_umfpack_solver(ConstraintMethod method = Cons
 /// Conjugate gradients preconditioned by Jacobi ("jacobi"), incomplete Cholesky ("ichol") or the
 /// CHOLMOD factor of the auxiliary operator ("bond_factor": Body::preconditioner_element_matrix —
 /// PD bodies' bond part, every other body's own stiffness).
-std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance,
-                                             long max_iterations);
+std::unique_ptr<LinearSolver> make_cg_solver(const std::string& preconditioner, double rel_tolerance, long max_iterations);
 
 /// Full symmetric matrix from its upper triangle.
 SparseMatrix symmetric_full(const SparseMatrix& upper);
 /// ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞), the normwise backward error (0 for x = b = 0).
 double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b);
 /// ‖A x − b‖ / ‖b‖ for the given storage (returns ‖A x‖ when b = 0).
-double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
-                         const Eigen::VectorXd& b);
+double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b);
 
 }  // namespace peribeam
 

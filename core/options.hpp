@@ -39,11 +39,15 @@ class SchemaBuilder;
 
 /// A struct that declares its parameters with fields().
 template <class T>
-concept OptionFields = requires(T t, SchemaBuilder& b) { t.fields(b); };
+concept OptionFields = requires(T t, SchemaBuilder& b) {
+  t.fields(b);
+};
 
 /// An alternative of a variant parameter: OptionFields with a `static constexpr const char* type`.
 template <class T>
-concept OptionVariant = OptionFields<T> && requires { T::type; };
+concept OptionVariant = OptionFields<T> && requires {
+  T::type;
+};
 
 /// Visits fields() to build a Schema.
 class SchemaBuilder {
@@ -54,9 +58,7 @@ class SchemaBuilder {
     return add(name, ParamType::integer, static_cast<long>(v), doc);
   }
   ParamSpec& operator()(const char* name, bool& v, const char* doc) { return add(name, ParamType::boolean, v, doc); }
-  ParamSpec& operator()(const char* name, std::string& v, const char* doc) {
-    return add(name, ParamType::string, v, doc);
-  }
+  ParamSpec& operator()(const char* name, std::string& v, const char* doc) { return add(name, ParamType::string, v, doc); }
   ParamSpec& operator()(const char* name, std::array<double, 3>& v, const char* doc) {
     return add(name, ParamType::vec3, std::vector<double>(v.begin(), v.end()), doc);
   }
@@ -159,13 +161,21 @@ class SchemaBuilder {
 class OptionsReader {
  public:
   explicit OptionsReader(const ParamSet& p) : p_(p) {}
-  ParamSpec& operator()(const char* name, double& v, const char*) { return set(name, [&] { v = p_.real(name); }); }
-  ParamSpec& operator()(const char* name, long& v, const char*) { return set(name, [&] { v = p_.integer(name); }); }
+  ParamSpec& operator()(const char* name, double& v, const char*) {
+    return set(name, [&] { v = p_.real(name); });
+  }
+  ParamSpec& operator()(const char* name, long& v, const char*) {
+    return set(name, [&] { v = p_.integer(name); });
+  }
   ParamSpec& operator()(const char* name, int& v, const char*) {
     return set(name, [&] { v = static_cast<int>(p_.integer(name)); });
   }
-  ParamSpec& operator()(const char* name, bool& v, const char*) { return set(name, [&] { v = p_.boolean(name); }); }
-  ParamSpec& operator()(const char* name, std::string& v, const char*) { return set(name, [&] { v = p_.string(name); }); }
+  ParamSpec& operator()(const char* name, bool& v, const char*) {
+    return set(name, [&] { v = p_.boolean(name); });
+  }
+  ParamSpec& operator()(const char* name, std::string& v, const char*) {
+    return set(name, [&] { v = p_.string(name); });
+  }
   ParamSpec& operator()(const char* name, std::array<double, 3>& v, const char*) {
     return set(name, [&] { v = p_.vec3(name); });
   }

@@ -13,9 +13,9 @@ struct OutputMesh {
   /// VTK cell type ids used by bodies (values of VTK's VTKCellType).
   static constexpr int hexahedron = 12;               ///< 8 points
   static constexpr int triquadratic_hexahedron = 29;  ///< 27 points
-  std::vector<Vec3> points;              ///< reference positions (length), inside the body's material
-  std::vector<int> cell_types;           ///< one VTK cell type id per cell
-  std::vector<std::vector<long>> cells;  ///< point ids of each cell in VTK point order
+  std::vector<Vec3> points;                           ///< reference positions (length), inside the body's material
+  std::vector<int> cell_types;                        ///< one VTK cell type id per cell
+  std::vector<std::vector<long>> cells;               ///< point ids of each cell in VTK point order
   /// Points along the body's axis for line data (e.g. the section centroid at increasing y); empty
   /// when the body has no axis. A point may lie outside the material (a box section's centroid).
   std::vector<Vec3> axis;

@@ -76,9 +76,7 @@ double ParamSet::real(const std::string& key) const {
 }
 long ParamSet::integer(const std::string& key) const { return get_as<long>(*this, key, "integer"); }
 bool ParamSet::boolean(const std::string& key) const { return get_as<bool>(*this, key, "boolean"); }
-const std::string& ParamSet::string(const std::string& key) const {
-  return get_as<std::string>(*this, key, "string");
-}
+const std::string& ParamSet::string(const std::string& key) const { return get_as<std::string>(*this, key, "string"); }
 std::array<double, 3> ParamSet::vec3(const std::string& key) const {
   const auto& v = get_as<std::vector<double>>(*this, key, "vector");
   if (v.size() != 3) fail(key, "expected three values");

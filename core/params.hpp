@@ -38,31 +38,36 @@ struct Schema;
 /// A value as stored in a ParamSet.
 struct ParamSet;
 using ParamValue = std::variant<std::monostate, double, long, bool, std::string, std::vector<double>,
-                                std::vector<std::string>, std::shared_ptr<ParamSet>,
-                                std::vector<std::shared_ptr<ParamSet>>>;
+                                std::vector<std::string>, std::shared_ptr<ParamSet>, std::vector<std::shared_ptr<ParamSet>>>;
 
 /// One parameter of a schema: name, type, default or required, unit, range, one-line doc.
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::real;
   std::string doc;
-  std::string unit;                     ///< "mm", "MPa", "N", "" for dimensionless
-  bool required = false;                ///< no default: must be given
-  ParamValue default_value;             ///< used when absent and not required (monostate: optional, no default)
-  std::optional<double> min, max;       ///< bounds for numbers (and every item of reals / vec3)
+  std::string unit;                ///< "mm", "MPa", "N", "" for dimensionless
+  bool required = false;           ///< no default: must be given
+  ParamValue default_value;        ///< used when absent and not required (monostate: optional, no default)
+  std::optional<double> min, max;  ///< bounds for numbers (and every item of reals / vec3)
   bool min_exclusive = false, max_exclusive = false;
-  std::vector<std::string> choices;     ///< for choice
-  std::string ref_kind;                 ///< for reference(s): "material", "section", "body"
+  std::vector<std::string> choices;                                     ///< for choice
+  std::string ref_kind;                                                 ///< for reference(s): "material", "section", "body"
   std::size_t min_items = 0, max_items = static_cast<std::size_t>(-1);  ///< list length bounds
-  std::shared_ptr<Schema> nested;       ///< for object / objects
-  std::map<std::string, std::shared_ptr<Schema>> variants;  ///< for variant, by `type` value
-  std::string variant_default;          ///< for variant: the type used when the key is absent
+  std::shared_ptr<Schema> nested;                                       ///< for object / objects
+  std::map<std::string, std::shared_ptr<Schema>> variants;              ///< for variant, by `type` value
+  std::string variant_default;  ///< for variant: the type used when the key is absent
 
   // Fluent setters so schemas read like tables.
-  ParamSpec& with_unit(std::string u) { unit = std::move(u); return *this; }
-  ParamSpec& in_range(std::optional<double> lo, std::optional<double> hi, bool lo_excl = false,
-                      bool hi_excl = false) {
-    min = lo; max = hi; min_exclusive = lo_excl; max_exclusive = hi_excl; return *this;
+  ParamSpec& with_unit(std::string u) {
+    unit = std::move(u);
+    return *this;
+  }
+  ParamSpec& in_range(std::optional<double> lo, std::optional<double> hi, bool lo_excl = false, bool hi_excl = false) {
+    min = lo;
+    max = hi;
+    min_exclusive = lo_excl;
+    max_exclusive = hi_excl;
+    return *this;
   }
   ParamSpec& positive() { return in_range(0.0, std::nullopt, true); }
   /// No default: the scene must give the value.
@@ -72,7 +77,11 @@ struct ParamSpec {
     variant_default.clear();  // a required variant names its type
     return *this;
   }
-  ParamSpec& items(std::size_t lo, std::size_t hi) { min_items = lo; max_items = hi; return *this; }
+  ParamSpec& items(std::size_t lo, std::size_t hi) {
+    min_items = lo;
+    max_items = hi;
+    return *this;
+  }
 };
 
 /// The parameters a registered type accepts. The key `type` is implicit and never listed.
@@ -93,9 +102,9 @@ struct Schema {
 /// Validated parameters: every declared key present (default filled in) unless optional without
 /// default; each value remembers where it came from so that factories can report located errors.
 struct ParamSet {
-  std::string type;                       ///< value of the `type` key ("" when the schema has none)
-  std::string name;                       ///< scene entry name ("" for list entries)
-  SourceLocation where;                   ///< location of the map itself
+  std::string type;      ///< value of the `type` key ("" when the schema has none)
+  std::string name;      ///< scene entry name ("" for list entries)
+  SourceLocation where;  ///< location of the map itself
   std::map<std::string, ParamValue> values;
   std::map<std::string, SourceLocation> locations;
   std::map<std::string, bool> defaulted;  ///< true when the value came from the schema default

@@ -22,13 +22,12 @@ struct RegionOptions {
   std::optional<Interval> x, y, z;
   template <class F>
   void fields(F& f) {
-    const char* doc[2][3] = {
-        {"coordinate x of the selected nodes: a value or [min, max]; absent = any",
-         "coordinate y of the selected nodes: a value or [min, max]; absent = any",
-         "coordinate z of the selected nodes: a value or [min, max]; absent = any"},
-        {"coordinate x of the selected particles: a value or [min, max]; absent = any",
-         "coordinate y of the selected particles: a value or [min, max]; absent = any",
-         "coordinate z of the selected particles: a value or [min, max]; absent = any"}};
+    const char* doc[2][3] = {{"coordinate x of the selected nodes: a value or [min, max]; absent = any",
+                              "coordinate y of the selected nodes: a value or [min, max]; absent = any",
+                              "coordinate z of the selected nodes: a value or [min, max]; absent = any"},
+                             {"coordinate x of the selected particles: a value or [min, max]; absent = any",
+                              "coordinate y of the selected particles: a value or [min, max]; absent = any",
+                              "coordinate z of the selected particles: a value or [min, max]; absent = any"}};
     const int k = S == Selected::nodes ? 0 : 1;
     f("x", x, doc[k][0]).with_unit("length");
     f("y", y, doc[k][1]).with_unit("length");

@@ -22,10 +22,9 @@ const char* to_string(Kind k) {
 
 void Registry::add(Kind kind, std::string name, std::string summary, Schema schema, Factory factory) {
   auto key = std::make_pair(kind, name);
-  if (types_.count(key))
-    throw std::logic_error(std::string("type registered twice: ") + to_string(kind) + " " + name);
-  types_.emplace(key, TypeInfo{kind, std::move(name), std::move(summary), std::move(schema),
-                               std::move(factory), current_plugin_});
+  if (types_.count(key)) throw std::logic_error(std::string("type registered twice: ") + to_string(kind) + " " + name);
+  types_.emplace(key, TypeInfo{kind, std::move(name), std::move(summary), std::move(schema), std::move(factory),
+                               current_plugin_});
 }
 
 const TypeInfo* Registry::find(Kind kind, const std::string& name) const {
@@ -93,10 +92,8 @@ void describe_schema(std::ostringstream& out, const Schema& schema, const std::s
     if (!p.unit.empty()) out << ", " << p.unit;
     out << ")";
     if (p.required) out << " required";
-    else if (!std::holds_alternative<std::monostate>(p.default_value))
-      out << " default " << value_text(p.default_value);
-    else if (p.type == ParamType::variant && !p.variant_default.empty())
-      out << " default type " << p.variant_default;
+    else if (!std::holds_alternative<std::monostate>(p.default_value)) out << " default " << value_text(p.default_value);
+    else if (p.type == ParamType::variant && !p.variant_default.empty()) out << " default type " << p.variant_default;
     else out << " optional";
     if (p.min || p.max) {
       out << " range ";
@@ -123,8 +120,7 @@ void describe_schema(std::ostringstream& out, const Schema& schema, const std::s
 
 std::string describe(const TypeInfo& t) {
   std::ostringstream out;
-  out << t.name << " (" << to_string(t.kind) << ", plugin " << t.plugin << ")\n  " << t.summary
-      << "\nparameters:\n";
+  out << t.name << " (" << to_string(t.kind) << ", plugin " << t.plugin << ")\n  " << t.summary << "\nparameters:\n";
   if (t.schema.params.empty()) out << "  (none)\n";
   describe_schema(out, t.schema, "  ");
   return out.str();

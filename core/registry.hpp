@@ -13,8 +13,8 @@ namespace peribeam {
 /// What a scene entry is. The scene's top-level key of each kind is its plural (`bodies`, ...).
 enum class Kind { material, section, body, coupling, load, constraint, solver, output, analysis };
 /// All kinds, in the order stages build them.
-inline constexpr Kind all_kinds[] = {Kind::material, Kind::section, Kind::body,   Kind::coupling, Kind::load,
-                                     Kind::constraint, Kind::solver, Kind::output, Kind::analysis};
+inline constexpr Kind all_kinds[] = {Kind::material,   Kind::section, Kind::body,   Kind::coupling, Kind::load,
+                                     Kind::constraint, Kind::solver,  Kind::output, Kind::analysis};
 /// "material", "section", ...
 const char* to_string(Kind k);
 
@@ -42,7 +42,7 @@ struct TypeInfo {
   std::string summary;  ///< one line, shown by `peribeam plugins`
   Schema schema;
   Factory factory;
-  std::string plugin;   ///< name of the plugin that registered it
+  std::string plugin;  ///< name of the plugin that registered it
 };
 
 /// Maps (kind, type name) to its TypeInfo. Owned by a Kernel; filled by register_plugin calls.

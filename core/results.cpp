@@ -134,10 +134,11 @@ json modal_json(const ModalResult& m) {
           {"total_mass", m.total_mass},
           {"movable_mass", m.movable_mass},
           {"cumulative_effective_mass_fraction", m.cumulative_effective_mass_fraction},
-          {"lanczos", {{"subspace", m.lanczos_subspace},
-                       {"restarts", m.lanczos_restarts},
-                       {"operations", m.lanczos_operations},
-                       {"tolerance", m.lanczos_tolerance}}},
+          {"lanczos",
+           {{"subspace", m.lanczos_subspace},
+            {"restarts", m.lanczos_restarts},
+            {"operations", m.lanczos_operations},
+            {"tolerance", m.lanczos_tolerance}}},
           {"modes", modes}};
 }
 

@@ -77,10 +77,10 @@ struct CouplingResult {
 
 /// One natural mode of K φ = ω² M φ.
 struct ModeResult {
-  int mode = 0;                 ///< 1-based, by increasing frequency
-  double frequency_hz = 0;      ///< f = ω / (2π) (1/time; Hz with seconds)
-  double eigenvalue = 0;        ///< ω² (1/time²)
-  double residual = 0;          ///< ‖K φ − ω² M φ‖ / ‖K φ‖ on the solved (reduced) system
+  int mode = 0;                                     ///< 1-based, by increasing frequency
+  double frequency_hz = 0;                          ///< f = ω / (2π) (1/time; Hz with seconds)
+  double eigenvalue = 0;                            ///< ω² (1/time²)
+  double residual = 0;                              ///< ‖K φ − ω² M φ‖ / ‖K φ‖ on the solved (reduced) system
   std::array<double, 3> participation{};            ///< Γ_d = φᵀ M r_d for φᵀ M φ = 1, r_d unit translation along d
   std::array<double, 3> effective_mass{};           ///< Γ_d² = (φᵀ M r_d)² / (φᵀ M φ) (mass)
   std::array<double, 3> effective_mass_fraction{};  ///< effective mass / movable mass along d
@@ -90,9 +90,9 @@ struct ModeResult {
 /// A modal analysis' result.
 struct ModalResult {
   int modes_requested = 0;
-  double shift = 0;                           ///< σ of the shift-invert transform (ω², 1/time²)
-  double total_mass = 0;                      ///< rᵀ M r of a unit translation over every dof (mass)
-  std::array<double, 3> movable_mass{};       ///< the same over the free dofs, per direction
+  double shift = 0;                                            ///< σ of the shift-invert transform (ω², 1/time²)
+  double total_mass = 0;                                       ///< rᵀ M r of a unit translation over every dof (mass)
+  std::array<double, 3> movable_mass{};                        ///< the same over the free dofs, per direction
   std::array<double, 3> cumulative_effective_mass_fraction{};  ///< Σ over the modes found
   long lanczos_subspace = 0, lanczos_restarts = 0, lanczos_operations = 0;
   double lanczos_tolerance = 0;

@@ -138,8 +138,8 @@ void Run::constrain() {
                                                    ", which a constraint already fixes");
       const auto [it, fresh] = slave_owner.emplace(g, k);
       if (!fresh)
-        throw InputError(s.couplings[k].where, "couplings " + std::to_string(it->second) + " and " +
-                                                   std::to_string(k) + " both constrain " + dofs.describe(g));
+        throw InputError(s.couplings[k].where, "couplings " + std::to_string(it->second) + " and " + std::to_string(k) +
+                                                   " both constrain " + dofs.describe(g));
     }
     mpc_count_.push_back(rows.size());
     mpcs_.insert(mpcs_.end(), rows.begin(), rows.end());
@@ -215,8 +215,8 @@ void Run::solve() {
   StageTimer t = stage("solve");
   const DofMap& dofs = *result_.dofs;
   if (dofs.free_count() == 0) throw InputError("every dof is fixed: nothing to solve");
-  result_.solution = solve_constrained(dofs, system_.stiffness, system_.rhs, mpcs_, *solver_, method_,
-                                       std::move(system_.preconditioner));
+  result_.solution =
+      solve_constrained(dofs, system_.stiffness, system_.rhs, mpcs_, *solver_, method_, std::move(system_.preconditioner));
   record_solve(result_.solution.stats, result_.solution.method, solver_->tolerance(), solver_->tolerance_kind());
 }
 

@@ -44,9 +44,8 @@ struct Section {
   bool named;
 };
 constexpr Section kTopLevel[] = {
-    {"materials", Kind::material, true}, {"sections", Kind::section, true},
-    {"bodies", Kind::body, true},        {"couplings", Kind::coupling, false},
-    {"constraints", Kind::constraint, false}, {"loads", Kind::load, false},
+    {"materials", Kind::material, true},  {"sections", Kind::section, true},        {"bodies", Kind::body, true},
+    {"couplings", Kind::coupling, false}, {"constraints", Kind::constraint, false}, {"loads", Kind::load, false},
     {"outputs", Kind::output, false},
 };
 
@@ -206,8 +205,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
   return build_scene(root, file, overrides, registry);
 }
 
-Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides,
-                 const Registry& registry) {
+Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides, const Registry& registry) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("cannot open scene file '" + file.string() + "'");
   std::stringstream buf;

@@ -42,8 +42,7 @@ struct Scene {
 };
 
 /// Reads, overrides and validates a scene file. Throws InputError "FILE:LINE:COL: message".
-Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides,
-                 const Registry& registry);
+Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides, const Registry& registry);
 /// The same from text; `file` only names it in messages (tests, stdin).
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
                   const Registry& registry);

@@ -8,8 +8,7 @@ namespace peribeam {
 
 Override parse_override(const std::string& arg) {
   auto eq = arg.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set expects path.to.key=value, got '" + arg + "'");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set expects path.to.key=value, got '" + arg + "'");
   return {arg.substr(0, eq), arg.substr(eq + 1)};
 }
 
@@ -83,8 +82,7 @@ YAML::Node key_node(const YAML::Node& parent, const std::string& key) {
 }
 
 /// Every node under n, map keys included, paired with the override text that made them.
-void collect_nodes(const YAML::Node& n, const std::string& text,
-                   std::vector<std::pair<YAML::Node, std::string>>& out) {
+void collect_nodes(const YAML::Node& n, const std::string& text, std::vector<std::pair<YAML::Node, std::string>>& out) {
   out.emplace_back(n, text);
   if (n.IsSequence())
     for (const auto& c : n) collect_nodes(c, text, out);

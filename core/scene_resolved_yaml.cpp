@@ -99,8 +99,7 @@ std::string resolved_yaml(const Scene& scene) {
     e << YAML::Key << "probes" << YAML::Value << YAML::BeginMap;
     for (const auto& p : scene.probes) {
       e << YAML::Key << p.name << YAML::Value << YAML::BeginMap << YAML::Key << "at" << YAML::Value << YAML::Flow
-        << YAML::BeginSeq << shortest(p.point[0]) << shortest(p.point[1]) << shortest(p.point[2])
-        << YAML::EndSeq;
+        << YAML::BeginSeq << shortest(p.point[0]) << shortest(p.point[1]) << shortest(p.point[2]) << YAML::EndSeq;
       if (!p.body.empty()) e << YAML::Key << "body" << YAML::Value << p.body;
       e << YAML::EndMap;
     }

@@ -27,7 +27,7 @@ std::string SceneValidator::kind_of(const YAML::Node& n) {
 }
 
 std::vector<std::pair<YAML::Node, YAML::Node>> SceneValidator::map_entries(const YAML::Node& n,
-                                                                        const std::string& what) const {
+                                                                           const std::string& what) const {
   if (n.IsNull()) return {};
   if (!n.IsMap()) fail(n, what + " must be a map, got " + kind_of(n));
   std::vector<std::pair<YAML::Node, YAML::Node>> out;
@@ -36,8 +36,8 @@ std::vector<std::pair<YAML::Node, YAML::Node>> SceneValidator::map_entries(const
     if (!it->first.IsScalar()) fail(it->first, "keys in " + what + " must be plain names");
     const std::string key = it->first.Scalar();
     if (auto s = seen.find(key); s != seen.end())
-      fail(it->first, "duplicate key '" + key + "' in " + what + " (first given at line " +
-                          std::to_string(at(s->second).line) + ")");
+      fail(it->first,
+           "duplicate key '" + key + "' in " + what + " (first given at line " + std::to_string(at(s->second).line) + ")");
     seen.emplace(key, it->first);
     out.emplace_back(it->first, it->second);
   }
@@ -81,11 +81,9 @@ void SceneValidator::check_range(const YAML::Node& n, const ParamSpec& p, double
     return o.str();
   };
   if (p.min && (v < *p.min || (p.min_exclusive && v == *p.min)))
-    fail(n, "'" + p.name + "' = " + num(v) + " is out of range: must be " + (p.min_exclusive ? "> " : ">= ") +
-                num(*p.min));
+    fail(n, "'" + p.name + "' = " + num(v) + " is out of range: must be " + (p.min_exclusive ? "> " : ">= ") + num(*p.min));
   if (p.max && (v > *p.max || (p.max_exclusive && v == *p.max)))
-    fail(n, "'" + p.name + "' = " + num(v) + " is out of range: must be " + (p.max_exclusive ? "< " : "<= ") +
-                num(*p.max));
+    fail(n, "'" + p.name + "' = " + num(v) + " is out of range: must be " + (p.max_exclusive ? "< " : "<= ") + num(*p.max));
 }
 
 std::vector<double> SceneValidator::as_reals(const YAML::Node& n, const ParamSpec& p) const {
@@ -180,15 +178,14 @@ ParamValue SceneValidator::value(const YAML::Node& n, const ParamSpec& p, const 
       }
       return v;
     }
-    case ParamType::object:
-      return std::make_shared<ParamSet>(validate(n, *p.nested, "'" + p.name + "' of " + context, ""));
+    case ParamType::object: return std::make_shared<ParamSet>(validate(n, *p.nested, "'" + p.name + "' of " + context, ""));
     case ParamType::objects: {
       if (!n.IsSequence()) fail(n, "'" + p.name + "' must be a list of maps, got " + kind_of(n));
       std::vector<std::shared_ptr<ParamSet>> out;
       std::size_t k = 0;
       for (const auto& item : n) {
-        out.push_back(std::make_shared<ParamSet>(
-            validate(item, *p.nested, "item " + std::to_string(k) + " of '" + p.name + "'", "")));
+        out.push_back(
+            std::make_shared<ParamSet>(validate(item, *p.nested, "item " + std::to_string(k) + " of '" + p.name + "'", "")));
         ++k;
       }
       if (out.size() < p.min_items || out.size() > p.max_items)
@@ -258,8 +255,8 @@ ParamSet SceneValidator::validate(const YAML::Node& n, const Schema& schema, con
         out.values[p.name] = std::make_shared<ParamSet>(std::move(ps));
       } else if (p.type == ParamType::object && p.nested) {
         YAML::Node empty(YAML::NodeType::Map);
-        bool any_required = std::any_of(p.nested->params.begin(), p.nested->params.end(),
-                                        [](const ParamSpec& q) { return q.required; });
+        bool any_required =
+            std::any_of(p.nested->params.begin(), p.nested->params.end(), [](const ParamSpec& q) { return q.required; });
         if (!any_required) {
           auto ps = validate(empty, *p.nested, "'" + p.name + "'", "");
           ps.where = out.where;

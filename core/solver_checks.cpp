@@ -35,10 +35,7 @@ SolveStats start_stats(const LinearSolver& s, const SparseMatrix& a) {
   return st;
 }
 
-
-const char* to_string(ConstraintMethod m) {
-  return m == ConstraintMethod::eliminate ? "eliminate" : "saddle_point";
-}
+const char* to_string(ConstraintMethod m) { return m == ConstraintMethod::eliminate ? "eliminate" : "saddle_point"; }
 
 double backward_error(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
   Eigen::VectorXd colsum = Eigen::VectorXd::Zero(a.cols());
@@ -57,8 +54,8 @@ double backward_error(const SparseMatrix& a, Storage storage, const Eigen::Vecto
   } else {
     norm_a = colsum.size() ? colsum.maxCoeff() : 0.0;
   }
-  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
-                                                : Eigen::VectorXd(a * x);
+  Eigen::VectorXd r =
+      storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x) : Eigen::VectorXd(a * x);
   r -= b;
   const double den = norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
   return den > 0 ? r.lpNorm<Eigen::Infinity>() / den : 0.0;
@@ -70,10 +67,9 @@ SparseMatrix symmetric_full(const SparseMatrix& upper) {
   return full;
 }
 
-double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x,
-                         const Eigen::VectorXd& b) {
-  Eigen::VectorXd r = storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
-                                                : Eigen::VectorXd(a * x);
+double relative_residual(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  Eigen::VectorXd r =
+      storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x) : Eigen::VectorXd(a * x);
   r -= b;
   const double nb = b.norm();
   return nb > 0 ? r.norm() / nb : r.norm();

@@ -31,8 +31,8 @@ double refine(const SparseMatrix& a, Storage storage, const Eigen::VectorXd& b, 
   double res = relative_residual(a, storage, x, b);
   // Refine while it pays: stop once the backward error is at round-off level or stalls.
   for (int step = 0; step < 3 && backward_error(a, storage, x, b) > kRoundoffBackwardError; ++step) {
-    Eigen::VectorXd r = b - (storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x)
-                                                        : Eigen::VectorXd(a * x));
+    Eigen::VectorXd r =
+        b - (storage == Storage::upper ? Eigen::VectorXd(a.selfadjointView<Eigen::Upper>() * x) : Eigen::VectorXd(a * x));
     Eigen::VectorXd x2 = x + solve(r);
     const double res2 = relative_residual(a, storage, x2, b);
     if (!(res2 < res)) break;

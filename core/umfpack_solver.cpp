@@ -20,8 +20,7 @@ class UmfpackSolver : public LinearSolver {
   ConstraintMethod constraint_method() const override { return method_; }
   std::string kind() const override { return "umfpack"; }
 
-  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b,
-                   Eigen::VectorXd& x) override {
+  SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats st = start_stats(*this, a_in);
     if (a_in.rows() == 0) {
       x.resize(0);
@@ -47,7 +46,8 @@ class UmfpackSolver : public LinearSolver {
     const double* ax = a.valuePtr();
     auto t0 = Clock::now();
     int status = umfpack_dl_symbolic(n, n, ap, ai, ax, &symbolic, control, info);
-    if (status != UMFPACK_OK) throw NumericalError("umfpack: symbolic analysis failed (status " + std::to_string(status) + ")");
+    if (status != UMFPACK_OK)
+      throw NumericalError("umfpack: symbolic analysis failed (status " + std::to_string(status) + ")");
     status = umfpack_dl_numeric(ap, ai, ax, symbolic, &numeric, control, info);
     st.factor_seconds = seconds_since(t0);
     if (status == UMFPACK_WARNING_singular_matrix)

@@ -58,7 +58,8 @@ std::string build_checked_mesh(const TriangleSurface& s, Mesh& mesh) {
   if (PMP::does_self_intersect(mesh)) {
     std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
     PMP::self_intersections(mesh, std::back_inserter(pairs));
-    std::string msg = "check 'not self-intersecting' failed: " + std::to_string(pairs.size()) + " pairs of triangles intersect";
+    std::string msg =
+        "check 'not self-intersecting' failed: " + std::to_string(pairs.size()) + " pairs of triangles intersect";
     if (!pairs.empty())
       msg += " (e.g. triangles " + std::to_string(std::size_t(pairs[0].first)) + " and " +
              std::to_string(std::size_t(pairs[0].second)) + ")";

@@ -21,22 +21,24 @@ namespace peribeam {
 
 /// Regular particles with their volumes; positions[i] = origin + spacing·index[i].
 struct ParticleGrid {
-  double spacing = 1;                        ///< Δx (length)
-  Vec3 origin = Vec3::Zero();                ///< a grid point (length)
-  std::vector<Vec3> positions;               ///< particle coordinates (length); y slowest, then z, x fastest (layers of constant y are contiguous)
-  std::vector<std::array<long, 3>> index;    ///< integer grid indices (i, j, k) of each particle
-  std::vector<double> volumes;               ///< V_i = Δx³ (length³)
+  double spacing = 1;          ///< Δx (length)
+  Vec3 origin = Vec3::Zero();  ///< a grid point (length)
+  std::vector<Vec3>
+      positions;  ///< particle coordinates (length); y slowest, then z, x fastest (layers of constant y are contiguous)
+  std::vector<std::array<long, 3>> index;  ///< integer grid indices (i, j, k) of each particle
+  std::vector<double> volumes;             ///< V_i = Δx³ (length³)
   std::size_t size() const { return positions.size(); }
 };
 
 /// Where the grid points are: spacing Δx and, optionally, one grid point (else the default rule).
 struct GridSpec {
-  double spacing = 1;                        ///< Δx > 0 (length)
-  std::optional<Vec3> origin;                ///< a grid point; absent = lower bounding-box corner + Δx/2
+  double spacing = 1;          ///< Δx > 0 (length)
+  std::optional<Vec3> origin;  ///< a grid point; absent = lower bounding-box corner + Δx/2
 };
 
 /// Grid points of the closed box [lo, hi] for which inside(x) is true (the building block of the others).
-ParticleGrid grid_in_bounds(const GridSpec& spec, const Vec3& lo, const Vec3& hi, const std::function<bool(const Vec3&)>& inside);
+ParticleGrid grid_in_bounds(const GridSpec& spec, const Vec3& lo, const Vec3& hi,
+                            const std::function<bool(const Vec3&)>& inside);
 
 /// Grid points in the closed box [lo, hi] (componentwise lo <= hi). Throws InputError for Δx <= 0.
 ParticleGrid grid_in_box(const GridSpec& spec, const Vec3& lo, const Vec3& hi);
@@ -49,8 +51,8 @@ ParticleGrid grid_in_extruded_section(const GridSpec& spec, const SectionMesh& m
 
 /// A closed triangle surface read from STL (ascii or binary), OFF or OBJ.
 struct TriangleSurface {
-  std::vector<Vec3> vertices;                ///< duplicate points merged (length)
-  std::vector<std::array<int, 3>> triangles; ///< vertex ids, counter-clockwise seen from outside
+  std::vector<Vec3> vertices;                 ///< duplicate points merged (length)
+  std::vector<std::array<int, 3>> triangles;  ///< vertex ids, counter-clockwise seen from outside
 };
 
 /// Reads a triangle file (.stl, .off, .obj; the extension picks the format). Throws InputError when the

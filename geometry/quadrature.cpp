@@ -60,8 +60,7 @@ void lagrange_1d(int p, double xi, double* n, double* dn) {
   }
 }
 
-void quad_shape(int p, double xi, double eta, Eigen::VectorXd& n, Eigen::VectorXd& dn_dxi,
-                Eigen::VectorXd& dn_deta) {
+void quad_shape(int p, double xi, double eta, Eigen::VectorXd& n, Eigen::VectorXd& dn_dxi, Eigen::VectorXd& dn_deta) {
   double a[16], da[16], b[16], db[16];
   lagrange_1d(p, xi, a, da);
   lagrange_1d(p, eta, b, db);

@@ -18,7 +18,6 @@ GaussRule gauss_legendre(int n);
 void lagrange_1d(int p, double xi, double* n, double* dn);
 
 /// Tensor-product shape functions of an order-p quad at (ξ, η): n[(p+1)²], dn_dxi, dn_deta likewise.
-void quad_shape(int p, double xi, double eta, Eigen::VectorXd& n, Eigen::VectorXd& dn_dxi,
-                Eigen::VectorXd& dn_deta);
+void quad_shape(int p, double xi, double eta, Eigen::VectorXd& n, Eigen::VectorXd& dn_dxi, Eigen::VectorXd& dn_deta);
 
 }  // namespace peribeam

@@ -56,9 +56,8 @@ double signed_area(const std::vector<Eigen::Vector2d>& p) {
 
 /// Reads the quads of the given surfaces out of the current gmsh model into a SectionMesh.
 /// `surfaces` holds (surface tag, part index).
-SectionMesh extract_mesh(int order, const std::vector<std::pair<int, int>>& surfaces,
-                         std::vector<std::string> part_names, std::map<std::string, std::vector<int>> groups,
-                         const std::string& error_key) {
+SectionMesh extract_mesh(int order, const std::vector<std::pair<int, int>>& surfaces, std::vector<std::string> part_names,
+                         std::map<std::string, std::vector<int>> groups, const std::string& error_key) {
   SectionMesh mesh;
   mesh.order = order;
   mesh.part_names = std::move(part_names);
@@ -85,7 +84,8 @@ SectionMesh extract_mesh(int order, const std::vector<std::pair<int, int>>& surf
   std::vector<double> local;
   gmsh::model::mesh::getElementProperties(quad_type, name, dim, el_order, num_nodes, local, num_primary);
   const int n1 = order + 1;
-  if (num_nodes != n1 * n1) throw std::logic_error("gmsh quad of order " + std::to_string(order) + " has " + std::to_string(num_nodes) + " nodes");
+  if (num_nodes != n1 * n1)
+    throw std::logic_error("gmsh quad of order " + std::to_string(order) + " has " + std::to_string(num_nodes) + " nodes");
   std::vector<int> perm(num_nodes, -1);  // tensor index -> gmsh local index
   for (int a = 0; a < num_nodes; ++a) {
     const int i = static_cast<int>(std::lround((local[2 * a] + 1) * order / 2));
@@ -114,8 +114,9 @@ SectionMesh extract_mesh(int order, const std::vector<std::pair<int, int>>& surf
           if (inserted) {
             const std::size_t g = gmsh_index.at(tag);
             if (std::abs(coords[3 * g + 2]) > 1e-9 * std::max(scale, 1e-300))
-              throw SectionInputError(error_key, "the section geometry must lie in the plane z = 0 of its file (a node has z = " +
-                                                     number_text(coords[3 * g + 2]) + ")");
+              throw SectionInputError(error_key,
+                                      "the section geometry must lie in the plane z = 0 of its file (a node has z = " +
+                                          number_text(coords[3 * g + 2]) + ")");
             mesh.nodes.emplace_back(coords[3 * g], coords[3 * g + 1]);
           }
           cell[k] = it->second;
@@ -166,7 +167,8 @@ SectionMesh mesh_blocks(const BlockLayout& layout, int order, bool verbose) {
     for (const auto& c : b.corners) scale = std::max(scale, c.cwiseAbs().maxCoeff());
     std::vector<Eigen::Vector2d> poly(b.corners.begin(), b.corners.end());
     if (!(signed_area(poly) > 0))
-      throw SectionInputError("", "a block of part '" + layout.part_names[b.part] + "' is degenerate or not counter-clockwise");
+      throw SectionInputError("",
+                              "a block of part '" + layout.part_names[b.part] + "' is degenerate or not counter-clockwise");
   }
   const double tol = 1e-9 * std::max(scale, 1e-300);
 
@@ -203,8 +205,8 @@ SectionMesh mesh_blocks(const BlockLayout& layout, int order, bool verbose) {
         if (it != curves.end()) {
           if (it->second.cells != cells || it->second.arc != b.edges[k].arc)
             throw SectionInputError("mesh.divisions", "two blocks share an edge but give it different divisions (" +
-                                                           std::to_string(it->second.cells) + " and " +
-                                                           std::to_string(cells) + ")");
+                                                          std::to_string(it->second.cells) + " and " +
+                                                          std::to_string(cells) + ")");
           loop.push_back(it->second.tag);
           continue;
         }
@@ -271,7 +273,8 @@ std::map<std::string, std::vector<int>> group_indices(const std::map<std::string
     std::vector<int> idx;
     for (const auto& m : members) {
       auto it = std::find(names.begin(), names.end(), m);
-      if (it == names.end()) throw SectionInputError("groups", "group '" + g + "' names part '" + m + "', which does not exist");
+      if (it == names.end())
+        throw SectionInputError("groups", "group '" + g + "' names part '" + m + "', which does not exist");
       idx.push_back(static_cast<int>(it - names.begin()));
     }
     std::sort(idx.begin(), idx.end());
@@ -283,8 +286,9 @@ std::map<std::string, std::vector<int>> group_indices(const std::map<std::string
 
 }  // namespace
 
-SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts, const std::map<std::string, std::vector<std::string>>& groups,
-                          double element_size, int order, bool verbose) {
+SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts,
+                          const std::map<std::string, std::vector<std::string>>& groups, double element_size, int order,
+                          bool verbose) {
   require_order(order);
   require_positive(element_size, "mesh.element_size", "the element size");
   if (parts.empty()) throw SectionInputError("parts", "the section has no parts");
@@ -296,7 +300,8 @@ SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts, const std::map<
       // a circle
     } else {
       if (p.polygon.size() < 3)
-        throw SectionInputError("points", "part '" + p.name + "': a polygon needs at least 3 vertices, got " + std::to_string(p.polygon.size()));
+        throw SectionInputError("points", "part '" + p.name + "': a polygon needs at least 3 vertices, got " +
+                                              std::to_string(p.polygon.size()));
       double size = 0;
       for (const auto& v : p.polygon) size = std::max(size, v.cwiseAbs().maxCoeff());
       for (std::size_t k = 0; k < p.polygon.size(); ++k)
@@ -326,7 +331,8 @@ SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts, const std::map<
       }
       std::vector<int> pts, lines;
       for (const auto& v : p.polygon) pts.push_back(gmsh::model::occ::addPoint(v[0], v[1], 0));
-      for (std::size_t k = 0; k < pts.size(); ++k) lines.push_back(gmsh::model::occ::addLine(pts[k], pts[(k + 1) % pts.size()]));
+      for (std::size_t k = 0; k < pts.size(); ++k)
+        lines.push_back(gmsh::model::occ::addLine(pts[k], pts[(k + 1) % pts.size()]));
       inputs.emplace_back(2, gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(lines)}));
     }
     // The general fuse makes touching parts share their common boundary curves (a conforming mesh);
@@ -395,14 +401,16 @@ SectionMesh import_section(const std::filesystem::path& file, const ImportOption
       gmsh::model::getPhysicalName(2, gtag, name);
       if (name.empty()) name = "group_" + std::to_string(gtag);
       if (std::find(names.begin(), names.end(), name) != names.end())
-        throw SectionInputError("file", "section file '" + file.string() + "': two physical surfaces are named '" + name + "'");
+        throw SectionInputError("file",
+                                "section file '" + file.string() + "': two physical surfaces are named '" + name + "'");
       std::vector<int> entities;
       gmsh::model::getEntitiesForPhysicalGroup(2, gtag, entities);
       for (int s : entities) {
         auto [it, inserted] = taken.emplace(s, name);
         if (!inserted)
-          throw SectionInputError("file", "section file '" + file.string() + "': surface " + std::to_string(s) + " is in both '" +
-                                              it->second + "' and '" + name + "'; a surface may belong to one part only");
+          throw SectionInputError("file", "section file '" + file.string() + "': surface " + std::to_string(s) +
+                                              " is in both '" + it->second + "' and '" + name +
+                                              "'; a surface may belong to one part only");
         surfaces.emplace_back(s, static_cast<int>(names.size()));
       }
       names.push_back(name);

@@ -33,14 +33,15 @@ SectionMesh make_rectangle_section(double b, double h, int order, int nx, int nz
 /// them with quads of about `element_size` (gmsh Frontal-Delaunay, blossom full-quad recombination).
 /// Parts with the same name form one part. Throws SectionInputError for overlapping parts (key
 /// "parts"), degenerate outlines, or a mesh that is not all quads.
-SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts, const std::map<std::string, std::vector<std::string>>& groups,
-                          double element_size, int order, bool verbose = false);
+SectionMesh mesh_outlines(const std::vector<OutlinePart>& parts,
+                          const std::map<std::string, std::vector<std::string>>& groups, double element_size, int order,
+                          bool verbose = false);
 
 /// How a section file is imported.
 struct ImportOptions {
-  int order = 2;               ///< 1 = L4, 2 = L9, 3 = L16
-  double element_size = 0;     ///< > 0: largest cell size (length); 0 = the file's own settings
-  std::string default_part;    ///< part name for all surfaces when the file has no physical surfaces ("" = error)
+  int order = 2;             ///< 1 = L4, 2 = L9, 3 = L16
+  double element_size = 0;   ///< > 0: largest cell size (length); 0 = the file's own settings
+  std::string default_part;  ///< part name for all surfaces when the file has no physical surfaces ("" = error)
   bool verbose = false;
 };
 

@@ -99,7 +99,8 @@ CellPoint locate(const SectionMesh& mesh, const Eigen::Vector2d& p, double tol, 
     // Accept points inside the reference square, or outside by less than tol in physical length.
     const double ex = std::max({std::abs(xi) - 1, std::abs(eta) - 1, 0.0});
     if (ex == 0) return {c, xi, eta};
-    const Eigen::Vector2d cx = std::clamp(xi, -1.0, 1.0) * Eigen::Vector2d(1, 0) + std::clamp(eta, -1.0, 1.0) * Eigen::Vector2d(0, 1);
+    const Eigen::Vector2d cx =
+        std::clamp(xi, -1.0, 1.0) * Eigen::Vector2d(1, 0) + std::clamp(eta, -1.0, 1.0) * Eigen::Vector2d(0, 1);
     const double dist = (cell_point(mesh, c, cx[0], cx[1]) - p).norm();
     if (dist <= tol && dist < best_excess) {
       best_excess = dist;

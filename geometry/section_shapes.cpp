@@ -70,11 +70,12 @@ BlockLayout i_section_blocks(const ISectionSpec& s) {
   require_positive(s.web_thickness, "web_thickness", "the web thickness");
   require_positive(s.height, "height", "the height");
   if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) + " thick) must be thinner than the flanges are wide (" +
+    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
+                                                 " thick) must be thinner than the flanges are wide (" +
                                                  number_text(s.flange_width) + ")");
   if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) + " thick leave no web in a height of " +
-                                                    number_text(s.height));
+    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) +
+                                                    " thick leave no web in a height of " + number_text(s.height));
   for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
   require_divisions(s.web_divisions, "mesh.divisions.web");
@@ -95,11 +96,12 @@ BlockLayout t_section_blocks(const TSectionSpec& s) {
   require_positive(s.web_thickness, "web_thickness", "the web thickness");
   require_positive(s.height, "height", "the height");
   if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) + " thick) must be thinner than the flange is wide (" +
+    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
+                                                 " thick) must be thinner than the flange is wide (" +
                                                  number_text(s.flange_width) + ")");
   if (s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "a flange " + number_text(s.flange_thickness) + " thick leaves no web in a height of " +
-                                                    number_text(s.height));
+    throw SectionInputError("flange_thickness", "a flange " + number_text(s.flange_thickness) +
+                                                    " thick leaves no web in a height of " + number_text(s.height));
   for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
   require_divisions(s.web_divisions, "mesh.divisions.web");
@@ -116,11 +118,12 @@ BlockLayout c_section_blocks(const CSectionSpec& s) {
   require_positive(s.web_thickness, "web_thickness", "the web thickness");
   require_positive(s.height, "height", "the height");
   if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) + " thick) must be thinner than the flanges are wide (" +
+    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
+                                                 " thick) must be thinner than the flanges are wide (" +
                                                  number_text(s.flange_width) + ")");
   if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) + " thick leave no web in a height of " +
-                                                    number_text(s.height));
+    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) +
+                                                    " thick leave no web in a height of " + number_text(s.height));
   require_divisions(s.flange_divisions, "mesh.divisions.flange");
   require_divisions(s.web_thickness_divisions, "mesh.divisions.web_thickness");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
@@ -138,8 +141,9 @@ BlockLayout l_section_blocks(const LSectionSpec& s) {
   require_positive(s.height, "height", "the height");
   require_positive(s.thickness, "thickness", "the thickness");
   if (s.thickness >= s.width || s.thickness >= s.height)
-    throw SectionInputError("thickness", "the legs (" + number_text(s.thickness) + " thick) must be thinner than the width (" +
-                                             number_text(s.width) + ") and the height (" + number_text(s.height) + ")");
+    throw SectionInputError("thickness", "the legs (" + number_text(s.thickness) +
+                                             " thick) must be thinner than the width (" + number_text(s.width) +
+                                             ") and the height (" + number_text(s.height) + ")");
   require_divisions(s.horizontal_divisions, "mesh.divisions.horizontal_leg");
   require_divisions(s.vertical_divisions, "mesh.divisions.vertical_leg");
   require_divisions(s.thickness_divisions, "mesh.divisions.thickness");
@@ -154,17 +158,19 @@ BlockLayout box_blocks(const BoxSpec& s) {
   require_positive(s.flange_thickness, "flange_thickness", "the flange (top and bottom wall) thickness");
   require_positive(s.web_thickness, "web_thickness", "the web (side wall) thickness");
   if (2 * s.web_thickness >= s.width)
-    throw SectionInputError("web_thickness", "two webs " + number_text(s.web_thickness) + " thick leave no hollow in a width of " + number_text(s.width));
+    throw SectionInputError("web_thickness", "two webs " + number_text(s.web_thickness) +
+                                                 " thick leave no hollow in a width of " + number_text(s.width));
   if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) + " thick leave no hollow in a height of " +
-                                                    number_text(s.height));
+    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) +
+                                                    " thick leave no hollow in a height of " + number_text(s.height));
   require_divisions(s.width_divisions, "mesh.divisions.width");
   require_divisions(s.height_divisions, "mesh.divisions.height");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
   require_divisions(s.web_thickness_divisions, "mesh.divisions.web_thickness");
   const double b = s.width / 2, h = s.height / 2, tw = s.web_thickness, tf = s.flange_thickness;
   return grid_layout({-b, -b + tw, b - tw, b}, {s.web_thickness_divisions, s.width_divisions, s.web_thickness_divisions},
-                     {-h, -h + tf, h - tf, h}, {s.flange_thickness_divisions, s.height_divisions, s.flange_thickness_divisions},
+                     {-h, -h + tf, h - tf, h},
+                     {s.flange_thickness_divisions, s.height_divisions, s.flange_thickness_divisions},
                      {{1, 1, 1}, {2, -1, 3}, {0, 0, 0}}, {"top_flange", "bottom_flange", "left_web", "right_web"},
                      {{"flanges", {0, 1}}, {"webs", {2, 3}}});
 }
@@ -200,8 +206,9 @@ BlockLayout annulus_blocks(const AnnulusSpec& s) {
   require_positive(s.outer_radius, "outer_radius", "the outer radius");
   require_positive(s.inner_radius, "inner_radius", "the inner radius");
   if (s.inner_radius >= s.outer_radius)
-    throw SectionInputError("inner_radius", "the inner radius (" + number_text(s.inner_radius) + ") must be smaller than the outer radius (" +
-                                                number_text(s.outer_radius) + ")");
+    throw SectionInputError("inner_radius", "the inner radius (" + number_text(s.inner_radius) +
+                                                ") must be smaller than the outer radius (" + number_text(s.outer_radius) +
+                                                ")");
   require_circumferential(s.circumferential);
   require_divisions(s.radial, "mesh.divisions.radial");
   BlockLayout out;

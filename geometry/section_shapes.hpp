@@ -57,9 +57,9 @@ struct CSectionSpec {
 /// +z to z = height, both `thickness` thick. Parts: corner, horizontal_leg, vertical_leg.
 struct LSectionSpec {
   double width = 1, height = 1, thickness = 0.1;  ///< length
-  int horizontal_divisions = 4;  ///< cells along the horizontal leg beyond the corner
-  int vertical_divisions = 4;    ///< cells along the vertical leg beyond the corner
-  int thickness_divisions = 1;   ///< cells through the thickness
+  int horizontal_divisions = 4;                   ///< cells along the horizontal leg beyond the corner
+  int vertical_divisions = 4;                     ///< cells along the vertical leg beyond the corner
+  int thickness_divisions = 1;                    ///< cells through the thickness
 };
 
 /// Rectangular tube centred at the origin: outer width × height, top/bottom walls flange_thickness,
@@ -67,25 +67,25 @@ struct LSectionSpec {
 /// left_web and right_web (clear height); groups flanges, webs.
 struct BoxSpec {
   double width = 1, height = 1, flange_thickness = 0.1, web_thickness = 0.1;  ///< length
-  int width_divisions = 4;               ///< cells across the clear width between the webs
-  int height_divisions = 4;              ///< cells along the clear height between the flanges
-  int flange_thickness_divisions = 1;    ///< cells through the top and bottom walls
-  int web_thickness_divisions = 1;       ///< cells through the side walls
+  int width_divisions = 4;             ///< cells across the clear width between the webs
+  int height_divisions = 4;            ///< cells along the clear height between the flanges
+  int flange_thickness_divisions = 1;  ///< cells through the top and bottom walls
+  int web_thickness_divisions = 1;     ///< cells through the side walls
 };
 
 /// Solid circle centred at the origin as an O-grid (a central square and four curved sectors);
 /// one part "section".
 struct CircleSpec {
-  double radius = 1;          ///< length
-  int circumferential = 16;   ///< cells around the circumference (a multiple of 4)
-  int radial = 2;             ///< cells from the central square to the rim
+  double radius = 1;         ///< length
+  int circumferential = 16;  ///< cells around the circumference (a multiple of 4)
+  int radial = 2;            ///< cells from the central square to the rim
 };
 
 /// Annulus (tube) centred at the origin, four 90° sectors; one part "section".
 struct AnnulusSpec {
   double outer_radius = 1, inner_radius = 0.5;  ///< length
-  int circumferential = 16;  ///< cells around (a multiple of 4)
-  int radial = 2;            ///< cells through the wall
+  int circumferential = 16;                     ///< cells around (a multiple of 4)
+  int radial = 2;                               ///< cells through the wall
 };
 
 /// Block layouts of the shapes above; throw SectionInputError (key = the spec's scene name) for

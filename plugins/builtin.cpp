@@ -5,10 +5,10 @@
 #include "plugins/linear_static/linear_static.hpp"
 #include "plugins/lm_coupler/lm_coupler.hpp"
 #include "plugins/modal/modal.hpp"
-#include "plugins/sections/sections.hpp"
-#include "plugins/spring_chain/spring_chain.hpp"
 #include "plugins/osb_pd/osb_pd.hpp"
 #include "plugins/outputs/outputs.hpp"
+#include "plugins/sections/sections.hpp"
+#include "plugins/spring_chain/spring_chain.hpp"
 
 namespace peribeam {
 

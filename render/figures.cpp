@@ -35,7 +35,6 @@
 #include <vtkTable.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkTextProperty.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -137,7 +136,8 @@ void extend(Range& r, vtkDataSet* ds, const std::string& scalar) {
 
 vtkSmartPointer<vtkLookupTable> make_lut(Range r) {
   if (!(r[0] <= r[1])) r = {0, 1};
-  if (r[1] - r[0] <= 1e-300 + 1e-12 * std::abs(r[0])) r = {r[0] - 0.5 * std::max(1e-12, std::abs(r[0])), r[1] + 0.5 * std::max(1e-12, std::abs(r[0]))};
+  if (r[1] - r[0] <= 1e-300 + 1e-12 * std::abs(r[0]))
+    r = {r[0] - 0.5 * std::max(1e-12, std::abs(r[0])), r[1] + 0.5 * std::max(1e-12, std::abs(r[0]))};
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high), as in the seed's figures
   lut->SetNumberOfTableValues(256);
@@ -249,9 +249,7 @@ void set_camera(Scene3d& s, const std::string& preset, double zoom) {
 }
 
 /// Pixels per length unit on screen (parallel projection).
-double pixels_per_length(Scene3d& s, int height) {
-  return height / (2 * s.renderer->GetActiveCamera()->GetParallelScale());
-}
+double pixels_per_length(Scene3d& s, int height) { return height / (2 * s.renderer->GetActiveCamera()->GetParallelScale()); }
 
 void save_png(vtkRenderWindow* window, const std::filesystem::path& png) {
   window->Render();
@@ -290,8 +288,8 @@ void render_deformed(const std::vector<FigureBody>& bodies, const DeformedView& 
   Range r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   std::vector<vtkSmartPointer<vtkPolyData>> shown;
   for (const auto& b : bodies) {
-    vtkSmartPointer<vtkPolyData> pd =
-        b.particles ? make_particles(b.grid, view.scale, view.scalar) : surface_of(make_solid(b.grid, view.scale, view.scalar));
+    vtkSmartPointer<vtkPolyData> pd = b.particles ? make_particles(b.grid, view.scale, view.scalar)
+                                                  : surface_of(make_solid(b.grid, view.scale, view.scalar));
     extend(r, pd, view.scalar);
     shown.push_back(pd);
   }
@@ -395,7 +393,7 @@ void render_line_plot(const LinePlot& plot, const FigureStyle& style, const std:
   view->GetRenderWindow()->SetSize(style.width, style.height);
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
-  static constexpr unsigned char palette[][3] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {255, 127, 14},
+  static constexpr unsigned char palette[][3] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},   {255, 127, 14},
                                                  {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {23, 190, 207}};
   const int font = std::max(12, style.height / 45);
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
@@ -455,8 +453,7 @@ PngImage read_png(const std::filesystem::path& png) {
   const int nc = s->GetNumberOfComponents();
   out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
   for (vtkIdType k = 0; k < static_cast<vtkIdType>(out.pixels.size()); ++k)
-    for (int c = 0; c < 3; ++c)
-      out.pixels[k][c] = static_cast<unsigned char>(s->GetComponent(k, nc >= 3 ? c : 0));
+    for (int c = 0; c < 3; ++c) out.pixels[k][c] = static_cast<unsigned char>(s->GetComponent(k, nc >= 3 ? c : 0));
   return out;
 }
 

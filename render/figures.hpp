@@ -13,11 +13,11 @@ namespace peribeam {
 
 /// What every figure shares.
 struct FigureStyle {
-  int width = 1280, height = 960;                 ///< pixels
-  std::array<double, 3> background{1, 1, 1};      ///< RGB in [0, 1]
-  std::string camera = "iso";                     ///< iso, side, top, end
-  double zoom = 1;                                ///< > 1 moves the camera closer
-  std::string title;                              ///< drawn at the top
+  int width = 1280, height = 960;             ///< pixels
+  std::array<double, 3> background{1, 1, 1};  ///< RGB in [0, 1]
+  std::string camera = "iso";                 ///< iso, side, top, end
+  double zoom = 1;                            ///< > 1 moves the camera closer
+  std::string title;                          ///< drawn at the top
 };
 
 /// One body to draw: its grid with a scalar point array named `scalar` (NaN where undefined) and

@@ -44,8 +44,8 @@ void start_xvfb() {
     const std::string fd = std::to_string(fds[1]);
     // -displayfd: Xvfb picks a free display number itself and writes it once it accepts clients,
     // which avoids racing other Xvfb instances for a number and polling for readiness.
-    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
-           "-noreset", static_cast<char*>(nullptr));
+    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset",
+           static_cast<char*>(nullptr));
     _exit(127);
   }
   close(fds[1]);
@@ -67,8 +67,9 @@ void start_xvfb() {
       xvfb_pid = -1;
       close(fds[0]);
       if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        throw InputError("no display (DISPLAY is unset) and Xvfb was not found: install the Debian packages xvfb, "
-                         "xauth and libgl1-mesa-dri (tools/scripts/install_deps.sh), or set DISPLAY");
+        throw InputError(
+            "no display (DISPLAY is unset) and Xvfb was not found: install the Debian packages xvfb, "
+            "xauth and libgl1-mesa-dri (tools/scripts/install_deps.sh), or set DISPLAY");
       throw InputError("no display (DISPLAY is unset) and the private Xvfb exited at start (status " +
                        std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
     }

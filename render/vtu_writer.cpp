@@ -1,5 +1,6 @@
 #include "render/vtu_writer.hpp"
 
+#include <unistd.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -10,7 +11,6 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
-#include <unistd.h>
 
 #include <stdexcept>
 
@@ -21,8 +21,7 @@ namespace peribeam {
 
 namespace {
 
-void add_arrays(vtkDataSetAttributes* target, const std::vector<VtuArray>& arrays, std::size_t count,
-                const char* where) {
+void add_arrays(vtkDataSetAttributes* target, const std::vector<VtuArray>& arrays, std::size_t count, const char* where) {
   for (const auto& a : arrays) {
     if (a.components < 1 || a.values.size() != count * static_cast<std::size_t>(a.components))
       throw std::invalid_argument(std::string("vtu ") + where + " array '" + a.name + "' has " +

@@ -12,8 +12,8 @@ enum class VtuCell : int {
   vertex = 1,
   quad = 9,
   hexahedron = 12,
-  quadratic_quad = 23,        ///< 8 nodes
-  biquadratic_quad = 28,      ///< 9 nodes (gmsh's 9-node quad order)
+  quadratic_quad = 23,           ///< 8 nodes
+  biquadratic_quad = 28,         ///< 9 nodes (gmsh's 9-node quad order)
   triquadratic_hexahedron = 29,  ///< 27 nodes
   lagrange_quadrilateral = 70,
   lagrange_hexahedron = 72,

@@ -47,8 +47,8 @@ struct Model {
   // Filled by the run.
   bool ran = false, ok = false;
   std::string failure;
-  Results results;     ///< the fastest run's results.json
-  double load = -1;    ///< 1-minute load average when the kept run started
+  Results results;   ///< the fastest run's results.json
+  double load = -1;  ///< 1-minute load average when the kept run started
   std::map<std::string, double> values, errors;
   double max_error = std::numeric_limits<double>::quiet_NaN();
   bool pareto = false, is_reference = false;
@@ -109,8 +109,8 @@ Ladder load_ladder(const fs::path& file) {
   } catch (const YAML::BadFile&) {
     throw InputError("cannot read ladder file '" + file.string() + "'");
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": " + e.msg);
+    throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+                     e.msg);
   }
   check_keys(file, root, {"title", "scene", "set", "probes", "component", "reference", "repeat", "models"});
   Ladder l;
@@ -299,7 +299,8 @@ std::map<std::string, double> parse_reference_values(const std::string& text) {
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) {
     const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--reference expects PROBE=VALUE[,PROBE=VALUE...], got '" + text + "'");
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--reference expects PROBE=VALUE[,PROBE=VALUE...], got '" + text + "'");
     try {
       std::size_t used = 0;
       out[item.substr(0, eq)] = std::stod(item.substr(eq + 1), &used);
@@ -324,8 +325,8 @@ BenchReport run_bench(const BenchOptions& o) {
   // Run.
   std::vector<Model*> selected;
   for (auto& m : l.models) {
-    const bool chosen = o.only.empty() ? (!m.slow || o.slow)
-                                       : std::find(o.only.begin(), o.only.end(), m.name) != o.only.end();
+    const bool chosen =
+        o.only.empty() ? (!m.slow || o.slow) : std::find(o.only.begin(), o.only.end(), m.name) != o.only.end();
     if (chosen) selected.push_back(&m);
   }
   for (std::size_t k = 0; k < selected.size(); ++k) {
@@ -399,7 +400,10 @@ BenchReport run_bench(const BenchOptions& o) {
   md << "---|:---:|\n";
   json models = json::array();
   for (auto* m : selected) {
-    json jm{{"name", m->name}, {"group", m->group}, {"scene", m->scene.string()}, {"overrides", m->set},
+    json jm{{"name", m->name},
+            {"group", m->group},
+            {"scene", m->scene.string()},
+            {"overrides", m->set},
             {"status", m->ok ? "ok" : "failed"}};
     if (!m->ok) {
       md << "| " << m->name << " | failed: " << m->failure << " |\n";
@@ -421,8 +425,8 @@ BenchReport run_bench(const BenchOptions& o) {
     const json written = m->results;
     md << "| " << m->name << " | " << fe << " | " << (pd ? std::to_string(pd) : "-") << " | " << unknowns(*m) << " | "
        << fmt_time(stage(*m, "geometry")) << " | " << fmt_time(stage(*m, "build")) << " | "
-       << fmt_time(stage(*m, "constrain") + stage(*m, "assemble")) << " | " << fmt_time(stage(*m, "solve")) << " | " << fmt_time(total) << " | "
-       << fmt("%.0f", peak) << " | " << fmt("%.2f", m->load) << " |";
+       << fmt_time(stage(*m, "constrain") + stage(*m, "assemble")) << " | " << fmt_time(stage(*m, "solve")) << " | "
+       << fmt_time(total) << " | " << fmt("%.0f", peak) << " | " << fmt("%.2f", m->load) << " |";
     csv << '"' << m->name << "\"," << m->group << ',' << fe << ',' << pd << ',' << unknowns(*m);
     for (const auto& s : kStages) csv << ',' << fmt("%.6g", stage(*m, s));
     csv << ',' << fmt("%.6g", total) << ',' << fmt("%.1f", peak) << ',' << fmt("%.2f", m->load) << ','
@@ -469,8 +473,9 @@ BenchReport run_bench(const BenchOptions& o) {
     ref_line = "\nReference: " + (ref_source.empty() ? std::string("values of the ladder file") : ref_source) + ":";
     for (const auto& [p, v] : ref) ref_line += " u_" + std::string(comp) + "(" + p + ") = " + fmt("%.8g", v) + ";";
     ref_line.back() = '.';
-    ref_line += " err = |u − u_ref| / |u_ref|; Pareto ● = no other model is both faster and more accurate"
-                " (error = the larger over the probes).\n";
+    ref_line +=
+        " err = |u − u_ref| / |u_ref|; Pareto ● = no other model is both faster and more accurate"
+        " (error = the larger over the probes).\n";
   } else {
     ref_line = "\nNo reference: errors not computed.\n";
   }
@@ -507,10 +512,18 @@ BenchReport run_bench(const BenchOptions& o) {
     if (!m->ok) report.failed.push_back(m->name);
   write_file_atomic(o.out_dir / "ladder.md", report.markdown);
   write_file_atomic(o.out_dir / "ladder.csv", csv.str());
-  json doc{{"ladder", o.ladder.string()}, {"title", l.title}, {"date", date}, {"peribeam_version", version()},
+  json doc{{"ladder", o.ladder.string()},
+           {"title", l.title},
+           {"date", date},
+           {"peribeam_version", version()},
            {"machine", {{"cpu", cpu_model()}, {"threads", std::thread::hardware_concurrency()}, {"nice", nice_level}}},
-           {"load_at_start", load_start}, {"repeat", repeat}, {"probes", l.probes}, {"component", comp},
-           {"reference", {{"source", ref_source}, {"values", ref}}}, {"models", models}, {"fits", jfits}};
+           {"load_at_start", load_start},
+           {"repeat", repeat},
+           {"probes", l.probes},
+           {"component", comp},
+           {"reference", {{"source", ref_source}, {"values", ref}}},
+           {"models", models},
+           {"fits", jfits}};
   write_file_atomic(o.out_dir / "ladder.json", doc.dump(2) + "\n");
 
   // Figures.
@@ -529,7 +542,8 @@ BenchReport run_bench(const BenchOptions& o) {
         plot.series.push_back({m->name, {stage(*m, "total")}, {100 * m->max_error}, false, true});
         if (m->pareto) front.push_back(m);
       }
-      std::sort(front.begin(), front.end(), [](const Model* a, const Model* b) { return stage(*a, "total") < stage(*b, "total"); });
+      std::sort(front.begin(), front.end(),
+                [](const Model* a, const Model* b) { return stage(*a, "total") < stage(*b, "total"); });
       LineSeries f{"Pareto front", {}, {}, true, false};  // no markers: the models' own stay visible
       for (auto* m : front) f.x.push_back(stage(*m, "total")), f.y.push_back(100 * m->max_error);
       f.line = f.x.size() >= 2;  // VTK refuses a line of one point

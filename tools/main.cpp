@@ -114,8 +114,7 @@ Args parse_args(int argc, char** argv) {
         a.repeat = 0;
       }
       if (a.repeat < 1) throw peribeam::InputError("--repeat needs a positive integer, got '" + v + "'");
-    }
-    else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
+    } else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
     else if (s.rfind("--set=", 0) == 0) a.overrides.push_back(peribeam::parse_override(s.substr(6)));
     else if (!s.empty() && s[0] == '-') throw peribeam::InputError("unknown option '" + s + "' (see peribeam --help)");
     else if (a.command.empty()) a.command = s;
@@ -145,9 +144,9 @@ const std::string& single_argument(const Args& a, const std::string& usage) {
   if (a.positional.size() == 1) throw peribeam::InputError("empty argument ''\nusage: " + usage);
   std::string given;
   for (const auto& p : a.positional) given += (given.empty() ? "" : ", ") + ("'" + p + "'");
-  throw peribeam::InputError((a.positional.empty() ? std::string("missing argument")
-                                                   : "expected one argument, got " + std::to_string(a.positional.size()) +
-                                                         ": " + given) +
+  throw peribeam::InputError((a.positional.empty()
+                                  ? std::string("missing argument")
+                                  : "expected one argument, got " + std::to_string(a.positional.size()) + ": " + given) +
                              "\nusage: " + usage);
 }
 
@@ -232,7 +231,8 @@ int section_command(const Args& a, peribeam::Kernel& kernel) {
   peribeam::BuildContext ctx = peribeam::build_context(*scene, a.verbosity, false);
   const peribeam::ObjectFactory factory(kernel.registry(), ctx);
   for (const auto& p : scene->sections) {
-    auto section = std::dynamic_pointer_cast<peribeam::MeshedSection>(factory.make<peribeam::Section>(peribeam::Kind::section, p));
+    auto section =
+        std::dynamic_pointer_cast<peribeam::MeshedSection>(factory.make<peribeam::Section>(peribeam::Kind::section, p));
     if (!section) p.fail("", "section type '" + p.type + "' does not make a meshed section");
     const peribeam::SectionMesh& m = section->mesh;
     const peribeam::SectionProperties& q = section->properties;
@@ -304,7 +304,8 @@ int voxelize_command(const Args& a, peribeam::Kernel& kernel) {
 int bench_command(const Args& a) {
   peribeam::BenchOptions o;
   o.ladder = single_argument(a, "peribeam bench LADDER [-o DIR] [--slow] [--only NAME,...]");
-  o.out_dir = a.out_dir.empty() ? std::filesystem::path("results/bench") / o.ladder.stem() : std::filesystem::path(a.out_dir);
+  o.out_dir =
+      a.out_dir.empty() ? std::filesystem::path("results/bench") / o.ladder.stem() : std::filesystem::path(a.out_dir);
   o.exe = std::filesystem::read_symlink("/proc/self/exe");  // each model runs in its own process: its own peak memory
   o.slow = a.slow;
   o.only = a.only;
@@ -346,7 +347,8 @@ int main(int argc, char** argv) {
     if (a.command == "check") return run(a, kernel, true);
     if (a.command == "section") return section_command(a, kernel);
     if (a.command == "table") {
-      if (a.positional.empty()) throw peribeam::InputError("usage: peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]");
+      if (a.positional.empty())
+        throw peribeam::InputError("usage: peribeam table RESULT_DIR... [--reference FILE] [--csv FILE]");
       peribeam::TableOptions t;
       for (const auto& d : a.positional) t.runs.emplace_back(d);
       t.reference = a.reference;

@@ -68,12 +68,11 @@ std::string make_table(const TableOptions& o) {
      << ") [mm] | seed −u_z(A) | seed −u_z(B) | wall time [s] |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
   csv << "model,scene,fe_dofs,pd_dofs,minus_uz_a,minus_uz_b,seed_minus_uz_a,seed_minus_uz_b,seconds\n";
   for (const auto& r : rows) {
-    md << "| " << r.model << " | " << r.fe << " | " << (r.pd ? std::to_string(r.pd) : "-") << " | " << fmt(r.a)
-       << " | " << fmt(r.b) << " | " << (r.has_ref ? fmt(r.ra, 3) : "-") << " | " << (r.has_ref ? fmt(r.rb, 3) : "-")
-       << " | " << fmt(r.seconds, 2) << " |\n";
-    csv << '"' << r.model << "\"," << r.key << ',' << r.fe << ',' << r.pd << ',' << fmt(r.a, 6) << ',' << fmt(r.b, 6)
-        << ',' << (r.has_ref ? fmt(r.ra, 3) : "") << ',' << (r.has_ref ? fmt(r.rb, 3) : "") << ','
-        << fmt(r.seconds, 3) << "\n";
+    md << "| " << r.model << " | " << r.fe << " | " << (r.pd ? std::to_string(r.pd) : "-") << " | " << fmt(r.a) << " | "
+       << fmt(r.b) << " | " << (r.has_ref ? fmt(r.ra, 3) : "-") << " | " << (r.has_ref ? fmt(r.rb, 3) : "-") << " | "
+       << fmt(r.seconds, 2) << " |\n";
+    csv << '"' << r.model << "\"," << r.key << ',' << r.fe << ',' << r.pd << ',' << fmt(r.a, 6) << ',' << fmt(r.b, 6) << ','
+        << (r.has_ref ? fmt(r.ra, 3) : "") << ',' << (r.has_ref ? fmt(r.rb, 3) : "") << ',' << fmt(r.seconds, 3) << "\n";
   }
   if (ref.contains("source")) md << "\nSeed values: " << ref["source"].get<std::string>() << "\n";
   if (!o.csv.empty()) write_file_atomic(o.csv, csv.str());

@@ -9,10 +9,10 @@ namespace peribeam {
 
 /// Options of the table command.
 struct TableOptions {
-  std::vector<std::filesystem::path> runs;  ///< result folders (each with results.json) or results.json files
-  std::filesystem::path reference;          ///< JSON with rows keyed by scene stem (may be empty)
-  std::filesystem::path csv;                ///< also write CSV here (atomically) when not empty
-  std::string probe_a = "A", probe_b = "B"; ///< probes whose −u_z are tabulated
+  std::vector<std::filesystem::path> runs;   ///< result folders (each with results.json) or results.json files
+  std::filesystem::path reference;           ///< JSON with rows keyed by scene stem (may be empty)
+  std::filesystem::path csv;                 ///< also write CSV here (atomically) when not empty
+  std::string probe_a = "A", probe_b = "B";  ///< probes whose −u_z are tabulated
 };
 
 /// Builds the Markdown table (printed by the command) and writes the CSV. InputError on missing

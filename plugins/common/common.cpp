@@ -53,8 +53,7 @@ class FixConstraint : public Constraint {
       if (!e.where().file.empty()) throw;
       p.fail("at", e.message());
     }
-    if (dofs_.empty())
-      p.fail("at", "the constraint selects no nodes of body '" + body_->name() + "' at " + o.at.text());
+    if (dofs_.empty()) p.fail("at", "the constraint selects no nodes of body '" + body_->name() + "' at " + o.at.text());
   }
   void apply(FixSink& sink) const override {
     for (std::size_t d : dofs_) sink.fix(*body_, d, value_[static_cast<int>(d % 3)]);
@@ -173,36 +172,38 @@ struct CgOptions {
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  add_options<Material, IsotropicOptions>(
-      reg, Kind::material, "isotropic", "linear elastic isotropic material (E, ν, optional ρ)",
-      [](const IsotropicOptions& o, const ParamSet&, BuildContext&) {
-        return std::make_shared<IsotropicMaterial>(o.youngs_modulus, o.poisson_ratio, o.density);
-      });
+  add_options<Material, IsotropicOptions>(reg, Kind::material, "isotropic",
+                                          "linear elastic isotropic material (E, ν, optional ρ)",
+                                          [](const IsotropicOptions& o, const ParamSet&, BuildContext&) {
+                                            return std::make_shared<IsotropicMaterial>(o.youngs_modulus, o.poisson_ratio,
+                                                                                       o.density);
+                                          });
   reg.set_default(Kind::material, "isotropic");
-  add_options<Constraint, ClampOptions>(
-      reg, Kind::constraint, "clamp", "fixes every displacement dof of the selected nodes",
-      [](const ClampOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<FixConstraint>(o, p, c); });
+  add_options<Constraint, ClampOptions>(reg, Kind::constraint, "clamp", "fixes every displacement dof of the selected nodes",
+                                        [](const ClampOptions& o, const ParamSet& p, BuildContext& c) {
+                                          return std::make_shared<FixConstraint>(o, p, c);
+                                        });
   add_options<Constraint, FixOptions>(
       reg, Kind::constraint, "fix", "prescribes chosen displacement components of the selected nodes",
       [](const FixOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<FixConstraint>(o, p, c); });
   add_options<Load, PointForceOptions>(
       reg, Kind::load, "point_force", "a concentrated force at a point, through the body's interpolation",
       [](const PointForceOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<PointForce>(o, p, c); });
-  add_options<LinearSolver, CholmodOptions>(
-      reg, Kind::solver, "cholmod", "CHOLMOD supernodal Cholesky (SPD; couplings by elimination) — the default",
-      [](const CholmodOptions& o, const ParamSet&, BuildContext&) {
-        auto out = std::shared_ptr<LinearSolver>(make_cholmod_solver(o.ordering));
-        out->set_tolerance(o.tolerance);
-        return out;
-      });
+  add_options<LinearSolver, CholmodOptions>(reg, Kind::solver, "cholmod",
+                                            "CHOLMOD supernodal Cholesky (SPD; couplings by elimination) — the default",
+                                            [](const CholmodOptions& o, const ParamSet&, BuildContext&) {
+                                              auto out = std::shared_ptr<LinearSolver>(make_cholmod_solver(o.ordering));
+                                              out->set_tolerance(o.tolerance);
+                                              return out;
+                                            });
   reg.set_default(Kind::solver, "cholmod");
-  add_options<LinearSolver, UmfpackOptions>(
-      reg, Kind::solver, "umfpack", "UMFPACK sparse LU (general and saddle-point systems)",
-      [](const UmfpackOptions& o, const ParamSet&, BuildContext&) {
-        auto out = std::shared_ptr<LinearSolver>(make_umfpack_solver(o.constraints));
-        out->set_tolerance(o.tolerance);
-        return out;
-      });
+  add_options<LinearSolver, UmfpackOptions>(reg, Kind::solver, "umfpack",
+                                            "UMFPACK sparse LU (general and saddle-point systems)",
+                                            [](const UmfpackOptions& o, const ParamSet&, BuildContext&) {
+                                              auto out = std::shared_ptr<LinearSolver>(make_umfpack_solver(o.constraints));
+                                              out->set_tolerance(o.tolerance);
+                                              return out;
+                                            });
   add_options<LinearSolver, CgOptions>(
       reg, Kind::solver, "cg",
       "preconditioned conjugate gradients (SPD; jacobi is memory-lean, bond_factor fast on PD bodies)",

@@ -15,8 +15,8 @@ enum class ExpansionKind { taylor, lagrange };
 
 /// A span of the axis over which some section parts are absent (variable section).
 struct Removal {
-  std::vector<int> parts;  ///< part indices of the section mesh
-  double from = 0, to = 0; ///< y range (length); must fall on element boundaries
+  std::vector<int> parts;   ///< part indices of the section mesh
+  double from = 0, to = 0;  ///< y range (length); must fall on element boundaries
 };
 
 /// Everything that defines a beam, independent of scene files.
@@ -26,7 +26,7 @@ struct BeamOptions {
   bool poisson_correction = false;  ///< TE: decoupled normal stresses (σ = E ε for normal components)
   double from = 0, to = 1;          ///< axis span (y, length)
   int elements = 10;
-  int element_order = 3;            ///< 1 = B2, 2 = B3, 3 = B4
+  int element_order = 3;  ///< 1 = B2, 2 = B3, 3 = B4
   AxialIntegration integration = AxialIntegration::full;
   std::vector<Removal> removals;
   /// Spans (element boundaries) whose elements keep their dofs but add no stiffness: a coupled PD

@@ -69,8 +69,8 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     if (!(r.to > r.from)) throw InputError("a removed span needs to > from");
     if (!on_boundary(r.from) || !on_boundary(r.to)) {
       std::ostringstream o;
-      o << "the removed span [" << r.from << ", " << r.to << "] must start and end on element boundaries (every "
-        << le << " from y = " << opt_.from << ")";
+      o << "the removed span [" << r.from << ", " << r.to << "] must start and end on element boundaries (every " << le
+        << " from y = " << opt_.from << ")";
       throw InputError(o.str());
     }
     const int e0 = static_cast<int>(std::lround((r.from - opt_.from) / le));
@@ -150,7 +150,8 @@ void CufBeam::check_support(const std::vector<bool>& held) const {
   if (loose)
     throw NumericalError("body '" + name() + "': " + std::to_string(loose) +
                          " node(s) lie only in kinematic_only spans (no beam stiffness there) and are neither fixed "
-                         "nor tied by a coupling, the first at y = " + std::to_string(node_y(node_pairs_[first].first)) +
+                         "nor tied by a coupling, the first at y = " +
+                         std::to_string(node_y(node_pairs_[first].first)) +
                          "; couple a PD block that covers the whole section over the span, or drop kinematic_only");
 }
 
@@ -313,12 +314,13 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
   };
   // Reference axes (r, s, t) = (ξ, axial, η) map to (x, y, z) with a positive Jacobian, since the
   // section cells are counter-clockwise in (x, z).
-  static constexpr int quad_order[27][3] = {
-      {0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 2}, {2, 0, 2}, {2, 2, 2}, {0, 2, 2},  // corners
-      {1, 0, 0}, {2, 1, 0}, {1, 2, 0}, {0, 1, 0}, {1, 0, 2}, {2, 1, 2}, {1, 2, 2}, {0, 1, 2},  // edges
-      {0, 0, 1}, {2, 0, 1}, {2, 2, 1}, {0, 2, 1},
-      {0, 1, 1}, {2, 1, 1}, {1, 0, 1}, {1, 2, 1}, {1, 1, 0}, {1, 1, 2},  // faces −r, +r, −s, +s, −t, +t
-      {1, 1, 1}};
+  static constexpr int quad_order[27][3] = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 2}, {2, 0, 2},
+                                            {2, 2, 2}, {0, 2, 2},  // corners
+                                            {1, 0, 0}, {2, 1, 0}, {1, 2, 0}, {0, 1, 0}, {1, 0, 2}, {2, 1, 2},
+                                            {1, 2, 2}, {0, 1, 2},  // edges
+                                            {0, 0, 1}, {2, 0, 1}, {2, 2, 1}, {0, 2, 1}, {0, 1, 1}, {2, 1, 1},
+                                            {1, 0, 1}, {1, 2, 1}, {1, 1, 0}, {1, 1, 2},  // faces −r, +r, −s, +s, −t, +t
+                                            {1, 1, 1}};
   static constexpr int lin_order[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                                           {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   const int n1 = m.order + 1;
@@ -340,7 +342,8 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
           for (int k = 0; k < per_element; ++k) {
             std::vector<long> ids(8);
             for (int q = 0; q < 8; ++q)
-              ids[q] = point(cell[(i + lin_order[q][0]) + n1 * (j + lin_order[q][2])], e * per_element + k + lin_order[q][1]);
+              ids[q] =
+                  point(cell[(i + lin_order[q][0]) + n1 * (j + lin_order[q][2])], e * per_element + k + lin_order[q][1]);
             out.cell_types.push_back(OutputMesh::hexahedron);
             out.cells.push_back(std::move(ids));
           }

@@ -63,7 +63,9 @@ class CufBeam : public Body {
   /// Constitutive matrix of the body's material (with the Poisson correction when on); section
   /// cell c uses constitutive(cell) (part_materials).
   const Mat6& constitutive() const { return c_[0]; }
-  const Mat6& constitutive(int cell) const { return c_[static_cast<std::size_t>(cell_material_[static_cast<std::size_t>(cell)])]; }
+  const Mat6& constitutive(int cell) const {
+    return c_[static_cast<std::size_t>(cell_material_[static_cast<std::size_t>(cell)])];
+  }
   /// Cells active in beam element e (empty when the element is dropped).
   const std::vector<int>& active_cells(int e) const { return active_[e]; }
   /// y of beam node i.
@@ -81,7 +83,7 @@ class CufBeam : public Body {
   struct Evaluated {
     std::vector<int> terms;  ///< expansion term ids τ
     ExpansionValues v;
-    int cell = -1;           ///< section cell holding the point
+    int cell = -1;  ///< section cell holding the point
   };
   bool evaluate(int e, double x, double z, double tol, Evaluated& out) const;
   /// A point located along the axis and in the section: its element, section functions, and the
@@ -93,23 +95,25 @@ class CufBeam : public Body {
   };
   AxialPoint axial_point(const Vec3& x) const;
   int element_of(double y, double x, double z, double tol) const;
-  long pair_node(int beam_node, int term) const { return node_of_pair_[static_cast<std::size_t>(beam_node) * terms_ + term]; }
+  long pair_node(int beam_node, int term) const {
+    return node_of_pair_[static_cast<std::size_t>(beam_node) * terms_ + term];
+  }
 
   std::shared_ptr<const SectionMesh> mesh_;
   BeamOptions opt_;
-  std::unique_ptr<Expansion> expansion_;  ///< over *mesh_
+  std::unique_ptr<Expansion> expansion_;    ///< over *mesh_
   std::vector<const Material*> materials_;  ///< material slots: 0 = the body's material, then the parts' own
-  std::vector<Mat6> c_;        ///< constitutive matrix per material slot
+  std::vector<Mat6> c_;                     ///< constitutive matrix per material slot
   std::vector<NineBlocks> q_;
-  std::vector<int> cell_material_;  ///< material slot of each section cell
-  int terms_ = 0;                        ///< expansion_->terms()
-  std::vector<std::vector<int>> active_;             ///< per beam element
-  std::vector<std::pair<int, int>> node_pairs_;      ///< body node -> (beam node, term)
-  std::vector<long> node_of_pair_;                   ///< (beam node, term) -> body node or −1
+  std::vector<int> cell_material_;               ///< material slot of each section cell
+  int terms_ = 0;                                ///< expansion_->terms()
+  std::vector<std::vector<int>> active_;         ///< per beam element
+  std::vector<std::pair<int, int>> node_pairs_;  ///< body node -> (beam node, term)
+  std::vector<long> node_of_pair_;               ///< (beam node, term) -> body node or −1
   std::vector<Element> elements_;
   std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
-  NineMatrices axial_;                               ///< equal-length elements share it
-  Eigen::MatrixXd axial_mass_;                       ///< ∫ N_j N_i dy, full rule
+  NineMatrices axial_;                ///< equal-length elements share it
+  Eigen::MatrixXd axial_mass_;        ///< ∫ N_j N_i dy, full rule
 };
 
 /// "(x, y, z)" for messages.

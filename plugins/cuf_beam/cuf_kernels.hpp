@@ -44,8 +44,7 @@ NineMatrices axial_integrals(int order, double length, AxialIntegration rule);
 
 /// Element stiffness (3·nb·M)² from the nucleus; node index a = j·M + s (beam node j, term s),
 /// dof 3a + component. `terms` maps the local term s to a row of the section matrices.
-void element_matrix(const NineBlocks& q, const NineMatrices& s, const NineMatrices& a,
-                    Eigen::MatrixXd& ke);
+void element_matrix(const NineBlocks& q, const NineMatrices& s, const NineMatrices& a, Eigen::MatrixXd& ke);
 
 /// Taylor monomials x̂^a ẑ^b (a + b ≤ N, ordered by degree then by decreasing a) in scaled
 /// coordinates x̂ = (x − x0)/h, ẑ = (z − z0)/h; (N+1)(N+2)/2 terms. Scaling keeps high orders

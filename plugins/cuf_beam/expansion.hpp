@@ -16,8 +16,8 @@ namespace peribeam::cuf {
 
 /// The part of the section one element of a beam covers: the terms it couples and its nuclei.
 struct SectionPiece {
-  int cell = -1;            ///< the section cell (LE), or −1: every active cell of the beam element (TE)
-  std::vector<int> terms;   ///< expansion terms τ, in the element's local order s
+  int cell = -1;           ///< the section cell (LE), or −1: every active cell of the beam element (TE)
+  std::vector<int> terms;  ///< expansion terms τ, in the element's local order s
   /// (material slot, S_lk(s, τ) = ∫ D_l F_s D_k F_τ dA over the piece's cells of that material);
   /// the matrices are owned by the expansion.
   std::vector<std::pair<int, const NineMatrices*>> nuclei;

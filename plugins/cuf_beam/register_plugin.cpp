@@ -107,8 +107,7 @@ struct CufBeamOptions {
   void fields(F& f) {
     f.reference("section", section, "section", "cross-section (a meshed section)").require();
     f.reference("material", material, "material", "material").require();
-    f("expansion", expansion, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)")
-        .require();
+    f("expansion", expansion, "cross-section expansion: taylor (TE-N) or lagrange (LE, the section mesh's cells)").require();
     f("axis", axis, "the beam axis along y and its elements").require();
     f("remove", remove, "spans where section parts are absent (variable section, e.g. where a PD subdomain lies)");
     f("part_materials", part_materials,
@@ -161,8 +160,7 @@ std::shared_ptr<Body> make_cuf_beam(const CufBeamOptions& o, const ParamSet& p, 
     const Material& mat = ctx.material(*part_materials[k], "material");
     for (const auto& part : o.part_materials[k].parts) {
       auto ids = sec->mesh.parts_named(part);
-      if (ids.empty())
-        part_materials[k]->fail("parts", "section '" + o.section + "' has no part or group '" + part + "'");
+      if (ids.empty()) part_materials[k]->fail("parts", "section '" + o.section + "' has no part or group '" + part + "'");
       for (int id : ids) {
         if (b.part_material.size() <= static_cast<std::size_t>(id)) b.part_material.resize(id + 1, nullptr);
         b.part_material[id] = &mat;
@@ -181,14 +179,14 @@ std::shared_ptr<Body> make_cuf_beam(const CufBeamOptions& o, const ParamSet& p, 
 }  // namespace
 
 void register_plugin(Registry& reg) {
-  add_options<Body, CufBeamOptions>(
-      reg, Kind::body, "cuf_beam", "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions",
-      make_cuf_beam);
-  add_options<Load, SurfaceTractionOptions>(
-      reg, Kind::load, "surface_traction", "uniform traction over a patch of a beam section plane",
-      [](const SurfaceTractionOptions& o, const ParamSet& p, BuildContext& c) {
-        return std::make_shared<SurfaceTraction>(o, p, c);
-      });
+  add_options<Body, CufBeamOptions>(reg, Kind::body, "cuf_beam",
+                                    "refined 1D beam (Carrera Unified Formulation) with Taylor or Lagrange expansions",
+                                    make_cuf_beam);
+  add_options<Load, SurfaceTractionOptions>(reg, Kind::load, "surface_traction",
+                                            "uniform traction over a patch of a beam section plane",
+                                            [](const SurfaceTractionOptions& o, const ParamSet& p, BuildContext& c) {
+                                              return std::make_shared<SurfaceTraction>(o, p, c);
+                                            });
   add_options<Load, LineLoadOptions>(
       reg, Kind::load, "line_load", "distributed force along the beam axis at a section point",
       [](const LineLoadOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<LineLoad>(o, p, c); });

@@ -42,7 +42,8 @@ SurfaceTraction::SurfaceTraction(const SurfaceTractionOptions& o, const ParamSet
           points.emplace_back(body_->basis_at(x), w);
         }
     }
-  if (area <= 0) p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
+  if (area <= 0)
+    p.fail("patch", "the patch does not meet the section of beam '" + body_->name() + "' at y = " + std::to_string(y));
   force_ = Vec3(o.total_force[0], o.total_force[1], o.total_force[2]);
   const Vec3 t = force_ / area;
   for (const auto& [basis, w] : points)

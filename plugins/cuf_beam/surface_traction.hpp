@@ -22,7 +22,7 @@ struct PatchOptions {
 /// Parameters of surface_traction.
 struct SurfaceTractionOptions {
   std::string body;
-  double y = 0;                        ///< length
+  double y = 0;  ///< length
   PatchOptions patch;
   std::array<double, 3> total_force{};  ///< force
   template <class F>

@@ -54,8 +54,8 @@ std::vector<std::vector<SectionPiece>> TaylorExpansion::pieces(const std::vector
     if (it == by_active_.end()) {
       std::vector<std::pair<int, NineMatrices>> by_material;
       for (int c : active[e]) {
-        auto bm = std::find_if(by_material.begin(), by_material.end(),
-                               [&](const auto& x) { return x.first == cell_material[c]; });
+        auto bm =
+            std::find_if(by_material.begin(), by_material.end(), [&](const auto& x) { return x.first == cell_material[c]; });
         if (bm == by_material.end()) bm = by_material.insert(by_material.end(), {cell_material[c], zero_nine(terms)});
         for (int k = 0; k < 9; ++k) bm->second[k] += per_cell[c][k];
       }

@@ -12,7 +12,9 @@ namespace peribeam::lm_coupler {
 LagrangeMultiplierCoupling::LagrangeMultiplierCoupling(const Body& fe, const Body& particles, double tol)
     : fe_(&fe), pd_(&particles) {
   const auto* ps = dynamic_cast<const ParticleSet*>(&particles);
-  if (!ps) throw InputError("body '" + particles.name() + "' has no particles: the second body of a lagrange_multiplier coupling must be a particle (PD) body");
+  if (!ps)
+    throw InputError("body '" + particles.name() +
+                     "' has no particles: the second body of a lagrange_multiplier coupling must be a particle (PD) body");
   const auto x = ps->particle_positions();
   double ymin = 1e300, ymax = -1e300;
   for (const Vec3& p : x) ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);

@@ -127,17 +127,16 @@ class Modal : public Analysis {
     if (o_.modes >= nr)
       throw InputError(where_, "modes = " + std::to_string(o_.modes) + " asks for at least as many modes as the " +
                                    std::to_string(nr) + " unknowns of the constrained system");
-    const int ncv = std::min(nr, o_.subspace > 0 ? std::max(o_.subspace, o_.modes + 1)
-                                                 : std::max(2 * o_.modes + 1, 20));
+    const int ncv = std::min(nr, o_.subspace > 0 ? std::max(o_.subspace, o_.modes + 1) : std::max(2 * o_.modes + 1, 20));
     ShiftInvert op(kr, mr);
     MassProduct bop(mr);
     const double sigma = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    Spectra::SymGEigsShiftSolver<ShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> eigs(op, bop, o_.modes,
-                                                                                                 ncv, sigma);
+    Spectra::SymGEigsShiftSolver<ShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> eigs(op, bop, o_.modes, ncv,
+                                                                                                 sigma);
     eigs.init();
-    const auto found = eigs.compute(Spectra::SortRule::LargestMagn, o_.max_restarts, o_.tolerance,
-                                    Spectra::SortRule::SmallestAlge);
+    const auto found =
+        eigs.compute(Spectra::SortRule::LargestMagn, o_.max_restarts, o_.tolerance, Spectra::SortRule::SmallestAlge);
     if (eigs.info() != Spectra::CompInfo::Successful || found < o_.modes)
       throw NumericalError("modal: Lanczos found " + std::to_string(found) + " of " + std::to_string(o_.modes) +
                            " modes in " + std::to_string(eigs.num_iterations()) +
@@ -185,7 +184,8 @@ class Modal : public Analysis {
       // Over every global dof: fixed ones 0 (a mode is homogeneous), slaves from the ties.
       const Eigen::VectorXd free = elim ? elim->expand(v, true) : v;
       Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.total_dofs()));
-      for (std::size_t e = 0; e < n; ++e) g[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))] = free[static_cast<Eigen::Index>(e)];
+      for (std::size_t e = 0; e < n; ++e)
+        g[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))] = free[static_cast<Eigen::Index>(e)];
       run.result().fields.push_back({"mode_" + std::to_string(k + 1), "", std::move(g)});
     }
     if (!(worst_backward <= 1e-10))
@@ -225,7 +225,8 @@ class Modal : public Analysis {
       ModeResult& md = m.modes[k];
       Eigen::VectorXd& g = res.fields[k].values;
       Eigen::VectorXd phi(static_cast<Eigen::Index>(n));
-      for (std::size_t e = 0; e < n; ++e) phi[static_cast<Eigen::Index>(e)] = g[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))];
+      for (std::size_t e = 0; e < n; ++e)
+        phi[static_cast<Eigen::Index>(e)] = g[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))];
       const Eigen::VectorXd mphi = mass.selfadjointView<Eigen::Upper>() * phi;
       const double mm = phi.dot(mphi);  // 1: Spectra returns M-normalized vectors
       for (int a = 0; a < 3; ++a) {
@@ -255,7 +256,8 @@ class Modal : public Analysis {
       for (const auto& pa : run.probes()) {
         const Vec3 x(pa.probe->point[0], pa.probe->point[1], pa.probe->point[2]);
         const Eigen::VectorXd ub = res.body_values(*pa.body, &g);
-        const Vec3 u = pa.body->sample(x, std::span<const double>(ub.data(), static_cast<std::size_t>(ub.size()))).displacement;
+        const Vec3 u =
+            pa.body->sample(x, std::span<const double>(ub.data(), static_cast<std::size_t>(ub.size()))).displacement;
         md.probes[pa.probe->name] = {u[0], u[1], u[2]};
       }
     }
@@ -285,7 +287,8 @@ class Modal : public Analysis {
         b->mass_element_matrix(e, me);
         Eigen::VectorXd re(3 * static_cast<Eigen::Index>(nodes.size()));
         for (std::size_t a = 0; a < nodes.size(); ++a)
-          for (int c = 0; c < 3; ++c) re[static_cast<Eigen::Index>(3 * a + c)] = r[static_cast<Eigen::Index>(3 * nodes[a] + c)];
+          for (int c = 0; c < 3; ++c)
+            re[static_cast<Eigen::Index>(3 * a + c)] = r[static_cast<Eigen::Index>(3 * nodes[a] + c)];
         total += re.dot(me * re);
       }
     }

@@ -52,8 +52,7 @@ struct SurfaceFileRegion {
   std::string file;
   template <class F>
   void fields(F& f) {
-    f("file", file,
-      "closed, outward-oriented triangle surface (.stl ascii/binary, .off, .obj), relative to the scene file")
+    f("file", file, "closed, outward-oriented triangle surface (.stl ascii/binary, .off, .obj), relative to the scene file")
         .require();
   }
 };
@@ -109,14 +108,13 @@ struct OsbPdOptions {
              "influence function ω(r): one (ω = 1), inverse_distance (ω = δ/r), gaussian (ω = exp(−r²/δ²))");
     f("partial_volumes", partial_volumes,
       "partial-volume factors β: the family reaches δ + Δx/2 and β falls linearly from 1 at δ − Δx/2 to 0");
-    f.choice("surface_correction", surface_correction,
-             {{"none", SurfaceCorrection::none},
-              {"energy", SurfaceCorrection::energy},
-              {"affine", SurfaceCorrection::affine}},
-             "surface-effect correction: none; energy (directional factors that restore the bulk dilatation and "
-             "deviatoric energy of uniaxial strain at every particle); or affine (families that miss bonds take the "
-             "continuum energy of their least-squares strain plus the OSB penalty on the non-affine rest: exact for "
-             "every affine field, identical to OSB for complete families). Reported in results.json");
+    f.choice(
+        "surface_correction", surface_correction,
+        {{"none", SurfaceCorrection::none}, {"energy", SurfaceCorrection::energy}, {"affine", SurfaceCorrection::affine}},
+        "surface-effect correction: none; energy (directional factors that restore the bulk dilatation and "
+        "deviatoric energy of uniaxial strain at every particle); or affine (families that miss bonds take the "
+        "continuum energy of their least-squares strain plus the OSB penalty on the non-affine rest: exact for "
+        "every affine field, identical to OSB for complete families). Reported in results.json");
     f("origin", origin,
       "one grid point (particles sit at origin + Δx·(i, j, k)); absent = the region's lower bounding-box corner + "
       "Δx/2, i.e. particles at cell centres")
@@ -137,7 +135,8 @@ struct BondPdOptions : OsbPdOptions {
 
 /// Points x1, y1, z1, x2, ... of parameter `key` of c.
 std::vector<Vec3> triples(const std::vector<double>& v, const ParamSet& c, const std::string& key) {
-  if (v.size() % 3 != 0) c.fail(key, "'" + key + "' lists points as x1, y1, z1, x2, ...: its length must be a multiple of 3");
+  if (v.size() % 3 != 0)
+    c.fail(key, "'" + key + "' lists points as x1, y1, z1, x2, ...: its length must be a multiple of 3");
   std::vector<Vec3> out;
   for (std::size_t k = 0; k < v.size(); k += 3) out.emplace_back(v[k], v[k + 1], v[k + 2]);
   return out;
@@ -245,7 +244,8 @@ std::shared_ptr<PdBody> make_body(const OsbPdOptions& opt, const ParamSet& p, Bu
                     "·Δx < √2·Δx leaves each particle only its 6 face neighbours, whose axial bonds carry no shear "
                     "(a mechanism); use δ >= 1.5Δx (typically 3Δx) or partial_volumes: true");
   if (o.horizon >= dx * (1 - 1e-12) && o.horizon < 2 * dx * (1 - 1e-12))
-    ctx.warnings.push_back("PD body '" + p.name + "' (" + p.location(key).str() + "): δ = " + std::to_string(o.horizon / dx) +
+    ctx.warnings.push_back("PD body '" + p.name + "' (" + p.location(key).str() +
+                           "): δ = " + std::to_string(o.horizon / dx) +
                            "·Δx < 2Δx: the family is so small that the lattice error of the moduli is tens of percent "
                            "(typical δ = 3Δx)");
   ParticleGrid grid = make_grid(opt, p, ctx);
@@ -315,9 +315,10 @@ void register_plugin(Registry& reg) {
       reg, Kind::body, "osb_pd",
       "linearized ordinary state-based peridynamic body on a particle grid (box, extruded section, STL)",
       [](const OsbPdOptions& o, const ParamSet& p, BuildContext& c) { return make_body(o, p, c); });
-  add_options<Body, BondPdOptions>(
-      reg, Kind::body, "bond_pd", "bond-based peridynamic body (ν = 1/4), one element per bond",
-      [](const BondPdOptions& o, const ParamSet& p, BuildContext& c) { return make_body(o, p, c); });
+  add_options<Body, BondPdOptions>(reg, Kind::body, "bond_pd", "bond-based peridynamic body (ν = 1/4), one element per bond",
+                                   [](const BondPdOptions& o, const ParamSet& p, BuildContext& c) {
+                                     return make_body(o, p, c);
+                                   });
   add_options<Load, BodyForceOptions>(
       reg, Kind::load, "body_force", "force per unit volume on the particles of a region of a PD body",
       [](const BodyForceOptions& o, const ParamSet& p, BuildContext& c) { return std::make_shared<ParticleLoad>(o, p, c); });

@@ -28,14 +28,16 @@ std::string point_text(const Vec3& x) {
 long long PdBody::key(long i, long j, long k) const {
   // 21 bits per axis, offset so that negative indices fit.
   constexpr long long off = 1LL << 20;
-  return ((static_cast<long long>(i) + off) << 42) | ((static_cast<long long>(j) + off) << 21) | (static_cast<long long>(k) + off);
+  return ((static_cast<long long>(i) + off) << 42) | ((static_cast<long long>(j) + off) << 21) |
+         (static_cast<long long>(k) + off);
 }
 
 PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(std::move(grid)), opt_(std::move(options)) {
   set_name(name);
   const double dx = grid_.spacing;
   const std::string who = "PD body '" + name + "'";
-  if (grid_.size() == 0) throw PdInputError("region", who + ": the region holds no grid point at spacing " + std::to_string(dx));
+  if (grid_.size() == 0)
+    throw PdInputError("region", who + ": the region holds no grid point at spacing " + std::to_string(dx));
   if (opt_.horizon < dx * (1 - 1e-12))
     throw PdInputError("horizon", who + ": the horizon δ = " + std::to_string(opt_.horizon) +
                                       " is smaller than the spacing Δx = " + std::to_string(dx) +
@@ -77,14 +79,15 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
     for (std::size_t i : lonely) by_crack = by_crack || had_bonds[i] > 0;
     throw PdInputError(by_crack ? "cracks" : "region",
                        who + ": " + std::to_string(lonely.size()) + " particle(s) have no bonds" +
-                           (by_crack ? " once the cracks are cut" : " (isolated from the rest by more than δ)") +
-                           ": ids " + id_list(lonely) + ", the first at " + point_text(grid_.positions[lonely[0]]));
+                           (by_crack ? " once the cracks are cut" : " (isolated from the rest by more than δ)") + ": ids " +
+                           id_list(lonely) + ", the first at " + point_text(grid_.positions[lonely[0]]));
   }
   if (!flat.empty())
     throw PdInputError(opt_.cracks.empty() ? "region" : "cracks",
                        who + ": " + std::to_string(flat.size()) +
                            " particle(s) have bonds in fewer than three independent directions (a sliver thinner than "
-                           "the horizon allows): ids " + id_list(flat) + ", the first at " + point_text(grid_.positions[flat[0]]) +
+                           "the horizon allows): ids " +
+                           id_list(flat) + ", the first at " + point_text(grid_.positions[flat[0]]) +
                            "; increase the horizon or refine the spacing");
 
   model_.x = grid_.positions;
@@ -231,8 +234,7 @@ void PdBody::describe(nlohmann::json& out) const {
                                  {"deviatoric_factor", {correction_.deviatoric_min, correction_.deviatoric_max}}};
   else if (opt_.affine_correction)
     out["surface_correction"] = {{"type", "affine"}, {"particles_corrected", affine_particles_}};
-  else
-    out["surface_correction"] = {{"type", "none"}};
+  else out["surface_correction"] = {{"type", "none"}};
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_state_fields(std::span<const double> u) const {
@@ -288,8 +290,7 @@ void PdBody::check_support(const std::vector<bool>& held) const {
     if (components_ > 1)
       o << "piece " << c << " of " << components_ << " (the bonds, after the cracks, split the body) with " << count[c]
         << " particles (ids " << id_list(ids) << ") in the box " << point_text(lo[c]) << "–" << point_text(hi[c]);
-    else
-      o << "the body (" << count[c] << " particles)";
+    else o << "the body (" << count[c] << " particles)";
     o << " is held against only " << 6 - free_modes << " of its 6 rigid-body motions: the system is singular "
       << "(fix or clamp more particles of it, or check that no crack cuts it loose)";
     throw NumericalError(o.str());

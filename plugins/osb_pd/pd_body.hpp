@@ -16,17 +16,17 @@ namespace peribeam::pd {
 
 /// Everything a PD body needs besides its grid; all lengths in scene units.
 struct PdOptions {
-  double youngs_modulus = 1;     ///< E (stress)
-  double poisson_ratio = 0.25;   ///< ν; bond-based bodies require 1/4
-  std::optional<double> density; ///< ρ (mass/length³), for the lumped mass matrix
-  std::string material;          ///< name of the material, for messages
-  double horizon = 3;            ///< δ (length), >= Δx
+  double youngs_modulus = 1;      ///< E (stress)
+  double poisson_ratio = 0.25;    ///< ν; bond-based bodies require 1/4
+  std::optional<double> density;  ///< ρ (mass/length³), for the lumped mass matrix
+  std::string material;           ///< name of the material, for messages
+  double horizon = 3;             ///< δ (length), >= Δx
   Influence influence = Influence::one;
-  bool partial_volumes = false;  ///< partial-volume factors β near the horizon's edge
+  bool partial_volumes = false;     ///< partial-volume factors β near the horizon's edge
   bool surface_correction = false;  ///< energy-based directional surface correction
   bool affine_correction = false;   ///< affine-exact energy of incomplete families (pd::affine_correction)
-  bool bond_based = false;       ///< bond-based PD (one element per bond pair, no dilatation)
-  std::vector<Crack> cracks;     ///< bonds crossing these are removed before anything else
+  bool bond_based = false;          ///< bond-based PD (one element per bond pair, no dilatation)
+  std::vector<Crack> cracks;        ///< bonds crossing these are removed before anything else
 };
 
 /// An input problem found while building a PD body; `key` names the scene parameter to blame.
@@ -102,9 +102,9 @@ class PdBody : public Body, public ParticleSet {
   Families families_;
   Model model_;
   CorrectionReport correction_;
-  std::size_t affine_particles_ = 0;  // families given the affine-exact energy
+  std::size_t affine_particles_ = 0;                          // families given the affine-exact energy
   std::vector<std::pair<std::uint32_t, std::size_t>> pairs_;  // bond pairs: (i, bond index of i → j > i)
-  std::unordered_map<long long, std::uint32_t> by_index_;      // grid index key → particle
+  std::unordered_map<long long, std::uint32_t> by_index_;     // grid index key → particle
   std::size_t bonds_cut_ = 0, components_ = 0;
   std::vector<std::uint32_t> component_;
   double search_seconds_ = 0;

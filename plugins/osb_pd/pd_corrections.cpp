@@ -60,11 +60,12 @@ CorrectionReport surface_correction(Model& model) {
   double m_bulk = 0;
   for (const auto& [xi, wbv] : bulk) m_bulk += wbv * xi.squaredNorm();
   std::array<double, 3> theta_bulk{}, w_bulk{};
-  uniaxial_response(m_bulk, 15.0 * model.shear_modulus / m_bulk,
-                    [&](auto&& fn) {
-                      for (const auto& [xi, wbv] : bulk) fn(xi, wbv);
-                    },
-                    theta_bulk, w_bulk);
+  uniaxial_response(
+      m_bulk, 15.0 * model.shear_modulus / m_bulk,
+      [&](auto&& fn) {
+        for (const auto& [xi, wbv] : bulk) fn(xi, wbv);
+      },
+      theta_bulk, w_bulk);
   std::vector<std::array<double, 3>> fd(n), fs(n);
   CorrectionReport rep;
   rep.dilatation_min = rep.deviatoric_min = std::numeric_limits<double>::infinity();

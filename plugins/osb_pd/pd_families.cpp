@@ -142,7 +142,8 @@ std::size_t remove_cut_bonds(Families& f, std::span<const Vec3> x, std::span<con
   };
   std::vector<Tri> tris;
   for (const Crack& c : cracks)
-    for (const auto& t : c.triangles) tris.push_back({t, t[0].cwiseMin(t[1]).cwiseMin(t[2]), t[0].cwiseMax(t[1]).cwiseMax(t[2])});
+    for (const auto& t : c.triangles)
+      tris.push_back({t, t[0].cwiseMin(t[1]).cwiseMin(t[2]), t[0].cwiseMax(t[1]).cwiseMax(t[2])});
   const std::size_t n = f.particle_count();
   std::vector<char> keep(f.bond_count(), 1);
   const long ln = static_cast<long>(n);

@@ -27,9 +27,9 @@ double influence(Influence kind, double r, double delta);
 /// Families in CSR form, both directions stored: the bonds of particle i are k in
 /// [offset[i], offset[i+1]), joining i to neighbour[k] (the family is sorted by neighbour id).
 struct Families {
-  std::vector<std::size_t> offset;     ///< size n + 1
+  std::vector<std::size_t> offset;  ///< size n + 1
   std::vector<std::uint32_t> neighbour;
-  std::vector<double> beta;            ///< partial-volume factor β_ij of each bond, in (0, 1]
+  std::vector<double> beta;  ///< partial-volume factor β_ij of each bond, in (0, 1]
   std::size_t particle_count() const { return offset.empty() ? 0 : offset.size() - 1; }
   std::size_t bond_count() const { return neighbour.size(); }  ///< directed bonds (twice the pairs)
 };
@@ -59,18 +59,18 @@ std::size_t remove_cut_bonds(Families& f, std::span<const Vec3> x, std::span<con
 
 /// Material and discretization of a linearized OSB-PD body: everything the kernels below read.
 struct Model {
-  std::span<const Vec3> x;               ///< positions (length), n
-  std::span<const double> volume;        ///< V_i (length³), n
+  std::span<const Vec3> x;         ///< positions (length), n
+  std::span<const double> volume;  ///< V_i (length³), n
   const Families* families = nullptr;
-  double delta = 1;                      ///< horizon δ (length)
-  double spacing = 1;                    ///< grid spacing Δx (length)
-  bool partial_volumes = false;          ///< the families carry partial-volume factors (see find_families)
+  double delta = 1;              ///< horizon δ (length)
+  double spacing = 1;            ///< grid spacing Δx (length)
+  bool partial_volumes = false;  ///< the families carry partial-volume factors (see find_families)
   Influence influence = Influence::one;
-  double bulk_modulus = 1;               ///< K_b = E / (3(1 − 2ν))
-  double shear_modulus = 1;              ///< μ = E / (2(1 + ν))
-  bool bond_based = false;               ///< drop the dilatation part (bond-based PD, ν = 1/4)
-  std::vector<double> omega;             ///< ω of each directed bond
-  std::vector<double> m;                 ///< weighted volume m_i = Σ_j ω r² β V_j, n
+  double bulk_modulus = 1;    ///< K_b = E / (3(1 − 2ν))
+  double shear_modulus = 1;   ///< μ = E / (2(1 + ν))
+  bool bond_based = false;    ///< drop the dilatation part (bond-based PD, ν = 1/4)
+  std::vector<double> omega;  ///< ω of each directed bond
+  std::vector<double> m;      ///< weighted volume m_i = Σ_j ω r² β V_j, n
   /// Surface-correction factors of each directed bond for the dilatation (G^D) and the deviatoric
   /// part (G^S); empty = 1 (no correction).
   std::vector<double> g_dilatation, g_deviatoric;

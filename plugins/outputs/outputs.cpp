@@ -20,8 +20,8 @@
 #include "core/object_factory.hpp"
 #include "core/options.hpp"
 #include "core/output.hpp"
-#include "core/results.hpp"
 #include "core/particle_set.hpp"
+#include "core/results.hpp"
 
 namespace peribeam::outputs {
 namespace {
@@ -43,7 +43,8 @@ double von_mises(const Vec6& s) {
 void add_magnitude(VtuGrid& g) {
   const auto& u = g.point_data.front().values;
   VtuArray m{"displacement_magnitude", 1, {}};
-  for (std::size_t k = 0; k + 2 < u.size(); k += 3) m.values.push_back(std::sqrt(u[k] * u[k] + u[k + 1] * u[k + 1] + u[k + 2] * u[k + 2]));
+  for (std::size_t k = 0; k + 2 < u.size(); k += 3)
+    m.values.push_back(std::sqrt(u[k] * u[k] + u[k + 1] * u[k + 1] + u[k + 2] * u[k + 2]));
   g.point_data.push_back(std::move(m));
 }
 
@@ -55,10 +56,25 @@ const VtuArray* find_array(const VtuGrid& g, const std::string& name) {
 
 /// The fields a figure can show, and where they come from (array, component).
 const std::vector<std::string>& field_names() {
-  static const std::vector<std::string> f = {
-      "displacement_magnitude", "u_x", "u_y", "u_z", "von_mises", "stress_xx", "stress_yy", "stress_zz",
-      "stress_xy", "stress_xz", "stress_yz", "strain_xx", "strain_yy", "strain_zz", "strain_xy", "strain_xz",
-      "strain_yz", "family_size", "interface"};
+  static const std::vector<std::string> f = {"displacement_magnitude",
+                                             "u_x",
+                                             "u_y",
+                                             "u_z",
+                                             "von_mises",
+                                             "stress_xx",
+                                             "stress_yy",
+                                             "stress_zz",
+                                             "stress_xy",
+                                             "stress_xz",
+                                             "stress_yz",
+                                             "strain_xx",
+                                             "strain_yy",
+                                             "strain_zz",
+                                             "strain_xy",
+                                             "strain_xz",
+                                             "strain_yz",
+                                             "family_size",
+                                             "interface"};
   return f;
 }
 
@@ -74,15 +90,17 @@ void add_field(VtuGrid& g, const std::string& field) {
   VtuArray f{"field", 1, std::vector<double>(n, nan)};
   if (const VtuArray* a = find_array(g, array); a && a->components == ncomp)
     for (std::size_t k = 0; k < n; ++k) f.values[k] = a->values[k * ncomp + comp];
-  g.point_data.erase(std::remove_if(g.point_data.begin(), g.point_data.end(), [](const VtuArray& a) { return a.name == "field"; }),
+  g.point_data.erase(std::remove_if(g.point_data.begin(), g.point_data.end(),
+                                    [](const VtuArray& a) { return a.name == "field"; }),
                      g.point_data.end());
   g.point_data.push_back(std::move(f));
 }
 
 std::string field_label(const std::string& field) {
-  static const std::map<std::string, std::string> l = {
-      {"displacement_magnitude", "|u| (length)"}, {"von_mises", "von Mises stress (stress)"},
-      {"family_size", "family size"}, {"interface", "interface particle"}};
+  static const std::map<std::string, std::string> l = {{"displacement_magnitude", "|u| (length)"},
+                                                       {"von_mises", "von Mises stress (stress)"},
+                                                       {"family_size", "family size"},
+                                                       {"interface", "interface particle"}};
   if (auto it = l.find(field); it != l.end()) return it->second;
   if (field.rfind("stress_", 0) == 0) return "sigma_" + field.substr(7) + " (stress)";
   if (field.rfind("strain_", 0) == 0) return "epsilon_" + field.substr(7);
@@ -90,14 +108,16 @@ std::string field_label(const std::string& field) {
 }
 
 bool is_particles(const VtuGrid& g) {
-  return !g.cell_types.empty() && std::all_of(g.cell_types.begin(), g.cell_types.end(), [](VtuCell c) { return c == VtuCell::vertex; });
+  return !g.cell_types.empty() &&
+         std::all_of(g.cell_types.begin(), g.cell_types.end(), [](VtuCell c) { return c == VtuCell::vertex; });
 }
 
 FigureBody to_figure_body(std::string name, VtuGrid g) {
   FigureBody b;
   b.name = std::move(name);
   b.particles = is_particles(g);
-  if (const VtuArray* v = find_array(g, "volume"); b.particles && v && !v->values.empty()) b.spacing = std::cbrt(v->values[0]);
+  if (const VtuArray* v = find_array(g, "volume"); b.particles && v && !v->values.empty())
+    b.spacing = std::cbrt(v->values[0]);
   b.grid = std::move(g);
   return b;
 }
@@ -116,7 +136,8 @@ double auto_scale(const std::vector<FigureBody>& bodies) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& b : bodies) {
     for (std::size_t k = 0; k + 2 < b.grid.points.size(); k += 3)
-      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], b.grid.points[k + c]), hi[c] = std::max(hi[c], b.grid.points[k + c]);
+      for (int c = 0; c < 3; ++c)
+        lo[c] = std::min(lo[c], b.grid.points[k + c]), hi[c] = std::max(hi[c], b.grid.points[k + c]);
     if (const VtuArray* m = find_array(b.grid, "displacement_magnitude"))
       for (double v : m->values)
         if (std::isfinite(v)) umax = std::max(umax, v);
@@ -173,7 +194,9 @@ void use_mode(VtuGrid& g, int mode, const std::string& where) {
   if (!a) throw InputError(where + ": no point array '" + name + "' (the run has fewer modes, or is not modal)");
   VtuArray d{"displacement", 3, a->values};
   g.point_data.erase(std::remove_if(g.point_data.begin(), g.point_data.end(),
-                                    [](const VtuArray& x) { return x.name == "displacement" || x.name == "displacement_magnitude"; }),
+                                    [](const VtuArray& x) {
+                                      return x.name == "displacement" || x.name == "displacement_magnitude";
+                                    }),
                      g.point_data.end());
   g.point_data.insert(g.point_data.begin(), std::move(d));
   add_magnitude(g);
@@ -340,10 +363,10 @@ class FigureOutput : public Output {
       } else if (f.rfind("line_", 0) == 0 && path.extension() == ".csv") {
         const std::string stem = path.stem().string().substr(5);
         const bool is_mode = stem.find("_mode_") != std::string::npos;
-        if (mode_ > 0 && stem.size() > suffix.size() && stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) == 0)
+        if (mode_ > 0 && stem.size() > suffix.size() &&
+            stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) == 0)
           lines.push_back(read_line_csv(path, stem.substr(0, stem.size() - suffix.size())));
-        else if (mode_ == 0 && !is_mode)
-          lines.push_back(read_line_csv(path, stem));
+        else if (mode_ == 0 && !is_mode) lines.push_back(read_line_csv(path, stem));
       }
     }
     if (view_ != "line" && bodies.empty())
@@ -379,9 +402,9 @@ class FigureOutput : public Output {
     }
     for (auto& b : bodies) add_field(b.grid, field_);
     // A mode shape has no unit: it is scaled to a largest displacement of 1.
-    const std::string label = mode_ > 0 ? (field_ == "displacement_magnitude" ? "|u| of the mode (max 1)"
-                                                                             : field_ + " of the mode (max |u| = 1)")
-                                        : field_label(field_);
+    const std::string label =
+        mode_ > 0 ? (field_ == "displacement_magnitude" ? "|u| of the mode (max 1)" : field_ + " of the mode (max |u| = 1)")
+                  : field_label(field_);
     if (view_ == "deformed") {
       DeformedView v;
       v.label = label;
@@ -456,7 +479,8 @@ VtuGrid body_grid(const RunResult& run, std::size_t k, int axial_cells) {
       g.point_data.push_back(std::move(vm));
     }
     for (std::size_t f = 0; f < run.fields.size(); ++f)
-      g.point_data.push_back({run.fields[f].name, 3, std::vector<double>(field_values[f].data(), field_values[f].data() + field_values[f].size())});
+      g.point_data.push_back({run.fields[f].name, 3,
+                              std::vector<double>(field_values[f].data(), field_values[f].data() + field_values[f].size())});
     return g;
   }
   const OutputMesh m = b.output_mesh(axial_cells);
@@ -580,7 +604,8 @@ std::vector<std::filesystem::path> render_results(const Kernel& kernel, const st
         plot.series.push_back({label + " (" + l.body + ")", l.y, l.uz});
       }
     }
-    if (plot.series.empty()) throw InputError("no line_*.csv files in the result folders (add {type: axis_csv} to the scenes' outputs)");
+    if (plot.series.empty())
+      throw InputError("no line_*.csv files in the result folders (add {type: axis_csv} to the scenes' outputs)");
     FigureStyle style;
     style.title = "u_z along the axis";
     render_line_plot(plot, style, out_dir / "line_compare_u_z.png");

@@ -114,8 +114,8 @@ void register_basic_shapes(Registry& reg) {
                                          "solid rectangle centred at the origin; part: section", make_rectangle);
   add_options<Section, CircleOptions>(reg, Kind::section, "circle",
                                       "solid circle centred at the origin (O-grid); part: section", make_circle);
-  add_options<Section, AnnulusOptions>(reg, Kind::section, "annulus",
-                                       "circular tube centred at the origin; part: section", make_annulus);
+  add_options<Section, AnnulusOptions>(reg, Kind::section, "annulus", "circular tube centred at the origin; part: section",
+                                       make_annulus);
 }
 
 }  // namespace peribeam::sections

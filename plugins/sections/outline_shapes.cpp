@@ -43,10 +43,10 @@ std::shared_ptr<Section> make_polygon(const PolygonOptions& o, const ParamSet& p
 /// One named part of a union.
 struct UnionPartOptions {
   std::string name, shape;
-  std::optional<Interval> x, z;                  ///< length
-  std::optional<std::vector<double>> points;     ///< length
-  std::optional<std::vector<double>> center;     ///< length
-  std::optional<double> radius;                  ///< length
+  std::optional<Interval> x, z;               ///< length
+  std::optional<std::vector<double>> points;  ///< length
+  std::optional<std::vector<double>> center;  ///< length
+  std::optional<double> radius;               ///< length
   std::vector<std::string> groups;
   template <class F>
   void fields(F& f) {
@@ -117,8 +117,7 @@ std::shared_ptr<Section> make_union(const UnionOptions& o, const ParamSet& p, Bu
 
 void register_outline_shapes(Registry& reg) {
   add_options<Section, PolygonOptions>(reg, Kind::section, "polygon",
-                                       "simple polygon, unstructured quads; one part (default name: section)",
-                                       make_polygon);
+                                       "simple polygon, unstructured quads; one part (default name: section)", make_polygon);
   add_options<Section, UnionOptions>(
       reg, Kind::section, "union",
       "union of named rectangles, polygons and circles (unstructured quads); parts and groups as named", make_union);

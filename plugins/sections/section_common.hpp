@@ -42,8 +42,7 @@ struct StructuredMesh {
   template <class F>
   void fields(F& f) {
     cell_field(f, order);
-    f("element_size", element_size,
-      "target cell size; every division not written out under 'divisions' is computed from it")
+    f("element_size", element_size, "target cell size; every division not written out under 'divisions' is computed from it")
         .with_unit(kLength)
         .positive();
     f(kDivisionsKey, divisions, "cells per part, along each direction");
@@ -161,9 +160,9 @@ std::shared_ptr<MeshedSection> build_section(const ParamSet& p, const std::vecto
 }
 
 /// The section types of each family, registered under Kind::section.
-void register_basic_shapes(Registry& registry);     ///< rectangle, circle, annulus
-void register_profiles(Registry& registry);         ///< i_section, t_section, c_section, l_section, box
-void register_outline_shapes(Registry& registry);   ///< polygon, union
-void register_import(Registry& registry);           ///< import
+void register_basic_shapes(Registry& registry);    ///< rectangle, circle, annulus
+void register_profiles(Registry& registry);        ///< i_section, t_section, c_section, l_section, box
+void register_outline_shapes(Registry& registry);  ///< polygon, union
+void register_import(Registry& registry);          ///< import
 
 }  // namespace peribeam::sections

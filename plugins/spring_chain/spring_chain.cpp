@@ -35,7 +35,12 @@ struct SpringChainOptions {
 class SpringChain : public Body {
  public:
   SpringChain(const SpringChainOptions& o, const ParamSet& p)
-      : from_(o.from), to_(o.to), ea_(o.axial_stiffness), ga_(o.transverse_stiffness), x0_(o.x), z0_(o.z),
+      : from_(o.from),
+        to_(o.to),
+        ea_(o.axial_stiffness),
+        ga_(o.transverse_stiffness),
+        x0_(o.x),
+        z0_(o.z),
         n_(static_cast<std::size_t>(o.springs)) {
     if (!(to_ > from_)) p.fail("to", "'to' must be greater than 'from'");
   }

@@ -27,8 +27,8 @@ TEST(Regression, SpringChainSceneResultsJson) {
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"total", "fixed", "free", "multipliers", "unknowns_solved", "per_body"})
     EXPECT_TRUE(j["dofs"].contains(key)) << key;
-  for (const char* key : {"name", "constraint_method", "residual", "backward_error", "tolerance", "tolerance_kind", "factor_nnz", "factor_mib",
-                          "factor_seconds", "solve_seconds", "iterations"})
+  for (const char* key : {"name", "constraint_method", "residual", "backward_error", "tolerance", "tolerance_kind",
+                          "factor_nnz", "factor_mib", "factor_seconds", "solve_seconds", "iterations"})
     EXPECT_TRUE(j["solver"].contains(key)) << key;
   for (const char* stage : {"parse", "geometry", "build", "assemble", "solve", "post", "output", "total"})
     EXPECT_GE(j["stages_seconds"][stage].get<double>(), 0.0) << stage;

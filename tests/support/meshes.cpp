@@ -13,7 +13,8 @@ std::shared_ptr<SectionMesh> grid(int nx, int nz, int p, bool periodic_s, Map ma
   m->order = p;
   const int ns = nx * p + (periodic_s ? 0 : 1), nt = nz * p + 1;
   for (int j = 0; j < nt; ++j)
-    for (int i = 0; i < ns; ++i) m->nodes.push_back(map(static_cast<double>(i) / (nx * p), static_cast<double>(j) / (nz * p)));
+    for (int i = 0; i < ns; ++i)
+      m->nodes.push_back(map(static_cast<double>(i) / (nx * p), static_cast<double>(j) / (nz * p)));
   for (int cj = 0; cj < nz; ++cj)
     for (int ci = 0; ci < nx; ++ci) {
       std::vector<int> cell;
@@ -33,21 +34,23 @@ std::shared_ptr<SectionMesh> grid(int nx, int nz, int p, bool periodic_s, Map ma
 
 std::shared_ptr<SectionMesh> rectangle_mesh(double x0, double x1, double z0, double z1, int nx, int nz, int order,
                                             const std::string& part) {
-  return grid(nx, nz, order, false,
-              [=](double s, double t) { return Eigen::Vector2d(x0 + (x1 - x0) * s, z0 + (z1 - z0) * t); }, part);
+  return grid(
+      nx, nz, order, false, [=](double s, double t) { return Eigen::Vector2d(x0 + (x1 - x0) * s, z0 + (z1 - z0) * t); },
+      part);
 }
 
 std::shared_ptr<SectionMesh> annulus_mesh(double r_in, double r_out, int nr, int nt, int order) {
   // s runs around (counter-clockwise), t outwards: (∂x/∂s, ∂x/∂t) then has a negative determinant,
   // so map s clockwise... use t for the angle instead: s radial, t angular would not be periodic in s.
   // Keep s angular and flip the angle direction to get counter-clockwise cells in (ξ, η).
-  return grid(nt, nr, order, true,
-              [=](double s, double t) {
-                const double th = -2 * std::numbers::pi * s;
-                const double r = r_in + (r_out - r_in) * t;
-                return Eigen::Vector2d(r * std::cos(th), r * std::sin(th));
-              },
-              "ring");
+  return grid(
+      nt, nr, order, true,
+      [=](double s, double t) {
+        const double th = -2 * std::numbers::pi * s;
+        const double r = r_in + (r_out - r_in) * t;
+        return Eigen::Vector2d(r * std::cos(th), r * std::sin(th));
+      },
+      "ring");
 }
 
 }  // namespace peribeam::test
@@ -70,8 +73,9 @@ void register_test_sections(Registry& reg) {
                           [](const ParamSet& p, BuildContext&) {
                             auto x = p.interval("x"), z = p.interval("z");
                             auto sec = std::make_shared<MeshedSection>();
-                            sec->mesh = *rectangle_mesh(x[0], x[1], z[0], z[1], static_cast<int>(p.integer("nx")),
-                                                        static_cast<int>(p.integer("nz")), static_cast<int>(p.integer("order")));
+                            sec->mesh =
+                                *rectangle_mesh(x[0], x[1], z[0], z[1], static_cast<int>(p.integer("nx")),
+                                                static_cast<int>(p.integer("nz")), static_cast<int>(p.integer("order")));
                             sec->properties = compute_properties(sec->mesh);
                             return sec;
                           });
@@ -86,8 +90,9 @@ void register_test_sections(Registry& reg) {
     reg.add_type<Section>(Kind::section, "test_annulus", "structured annulus (tests only)", s,
                           [](const ParamSet& p, BuildContext&) {
                             auto sec = std::make_shared<MeshedSection>();
-                            sec->mesh = *annulus_mesh(p.real("r_in"), p.real("r_out"), static_cast<int>(p.integer("nr")),
-                                                      static_cast<int>(p.integer("nt")), static_cast<int>(p.integer("order")));
+                            sec->mesh =
+                                *annulus_mesh(p.real("r_in"), p.real("r_out"), static_cast<int>(p.integer("nr")),
+                                              static_cast<int>(p.integer("nt")), static_cast<int>(p.integer("order")));
                             sec->properties = compute_properties(sec->mesh);
                             return sec;
                           });

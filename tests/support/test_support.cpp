@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 #include "core/scene.hpp"
 #include "plugins/builtin.hpp"
@@ -77,8 +77,8 @@ CommandResult run_peribeam(const std::string& args) {
 #error "PERIBEAM_BINARY must be defined by the build"
 #endif
   auto dir = temp_dir("cmd");
-  const std::string cmd = std::string("'") + PERIBEAM_BINARY + "' " + args + " > '" + (dir / "out").string() +
-                          "' 2> '" + (dir / "err").string() + "' < /dev/null";
+  const std::string cmd = std::string("'") + PERIBEAM_BINARY + "' " + args + " > '" + (dir / "out").string() + "' 2> '" +
+                          (dir / "err").string() + "' < /dev/null";
   int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

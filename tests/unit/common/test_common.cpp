@@ -58,8 +58,7 @@ TEST(Common, ConstraintThatSelectsNoNodeIsLocated) {
 
 TEST(Common, UnknownComponentIsLocated) {
   std::string text = kChain;
-  text.replace(text.find("{type: clamp, body: c, at: {y: 0}}"), 34,
-               "{type: fix, body: c, at: {y: 0}, components: [x, w]}");
+  text.replace(text.find("{type: clamp, body: c, at: {y: 0}}"), 34, "{type: fix, body: c, at: {y: 0}, components: [x, w]}");
   const std::string e = error_of(text);
   EXPECT_NE(e.find("scene.yaml:6:"), std::string::npos) << e;
   EXPECT_NE(e.find("components are x, y and z, got 'w'"), std::string::npos) << e;

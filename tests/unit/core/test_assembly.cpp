@@ -45,7 +45,8 @@ class RandomBody : public Body {
     Eigen::MatrixXd k = Eigen::MatrixXd::Zero(3 * n_, 3 * n_);
     for (std::size_t e = 0; e < nodes_.size(); ++e)
       for (std::size_t a = 0; a < 4; ++a)
-        for (std::size_t b = 0; b < 4; ++b) k.block<3, 3>(3 * nodes_[e][a], 3 * nodes_[e][b]) += mats_[e].block<3, 3>(3 * a, 3 * b);
+        for (std::size_t b = 0; b < 4; ++b)
+          k.block<3, 3>(3 * nodes_[e][a], 3 * nodes_[e][b]) += mats_[e].block<3, 3>(3 * a, 3 * b);
     return k;
   }
 

@@ -78,7 +78,7 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
 
   // A load outside every body is found at build time: still exit 2 and no output folder left.
   auto outside = test::write_text(dir / "outside.yaml",
-                                     std::string(kChain) + "  - {type: point_force, at: [3, 5, 0], force: [1, 0, 0]}\n");
+                                  std::string(kChain) + "  - {type: point_force, at: [3, 5, 0], force: [1, 0, 0]}\n");
   r = run_peribeam("run '" + outside.string() + "' -o '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(outside.string() + ":7:29: the point force lies outside every body"), std::string::npos) << r.err;
@@ -97,8 +97,8 @@ TEST(Cli, SingularModelExitsOneNamingTheBody) {
   auto dir = test::temp_dir("cli_singular");
   // No constraint: the chain can move rigidly.
   auto scene = test::write_text(dir / "free.yaml",
-                                   "bodies:\n  chain: {type: spring_chain, from: 0, to: 10, springs: 5}\n"
-                                   "loads:\n  - {type: point_force, at: [0, 10, 0], force: [0, 1, 0]}\n");
+                                "bodies:\n  chain: {type: spring_chain, from: 0, to: 10, springs: 5}\n"
+                                "loads:\n  - {type: point_force, at: [0, 10, 0], force: [0, 1, 0]}\n");
   auto r = run_peribeam("run '" + scene.string() + "' -o '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("numerical failure"), std::string::npos) << r.err;

@@ -75,13 +75,12 @@ TEST_P(SpdSolve, SolvesLaplacianAndReportsResidual) {
   EXPECT_LT((x2 - x_true).norm() / x_true.norm(), GetParam().accuracy);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Solvers, SpdSolve,
-    ::testing::Values(SolverCase{"cholmod", [] { return make_cholmod_solver(); }, 1e-10},
-                      SolverCase{"umfpack", [] { return make_umfpack_solver(); }, 1e-10},
-                      SolverCase{"cg_jacobi", [] { return make_cg_solver("jacobi", 1e-12, 0); }, 1e-8},
-                      SolverCase{"cg_ichol", [] { return make_cg_solver("ichol", 1e-12, 0); }, 1e-8}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Solvers, SpdSolve,
+                         ::testing::Values(SolverCase{"cholmod", [] { return make_cholmod_solver(); }, 1e-10},
+                                           SolverCase{"umfpack", [] { return make_umfpack_solver(); }, 1e-10},
+                                           SolverCase{"cg_jacobi", [] { return make_cg_solver("jacobi", 1e-12, 0); }, 1e-8},
+                                           SolverCase{"cg_ichol", [] { return make_cg_solver("ichol", 1e-12, 0); }, 1e-8}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Solvers, DirectFactorSizeIsReported) {
   auto s = make_cholmod_solver();
@@ -155,12 +154,11 @@ TEST_P(SingularSolve, FailsWithClearMessage) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Solvers, SingularSolve,
-    ::testing::Values(SolverCase{"cholmod", [] { return make_cholmod_solver(); }, 0},
-                      SolverCase{"umfpack", [] { return make_umfpack_solver(); }, 0},
-                      SolverCase{"cg_jacobi", [] { return make_cg_solver("jacobi", 1e-12, 2000); }, 0}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Solvers, SingularSolve,
+                         ::testing::Values(SolverCase{"cholmod", [] { return make_cholmod_solver(); }, 0},
+                                           SolverCase{"umfpack", [] { return make_umfpack_solver(); }, 0},
+                                           SolverCase{"cg_jacobi", [] { return make_cg_solver("jacobi", 1e-12, 2000); }, 0}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Solvers, ZeroDiagonalIsCaughtByCg) {
   SparseMatrix a(3, 3);

@@ -66,11 +66,11 @@ TEST(CufKernels, AxialIntegralsAreExact) {
   for (int p = 1; p <= 3; ++p) {
     const double l = 7.5;
     NineMatrices a = axial_integrals(p, l, AxialIntegration::full);
-    EXPECT_NEAR(a[0].sum(), l, 1e-12);                      // ∫ (Σ N)(Σ N) = L
-    EXPECT_NEAR(a[4].rowwise().sum().norm(), 0.0, 1e-12);   // Σ_i N_i' = 0
-    EXPECT_NEAR(a[3].sum(), 0.0, 1e-12);                    // ∫ N' N summed = 0
+    EXPECT_NEAR(a[0].sum(), l, 1e-12);                     // ∫ (Σ N)(Σ N) = L
+    EXPECT_NEAR(a[4].rowwise().sum().norm(), 0.0, 1e-12);  // Σ_i N_i' = 0
+    EXPECT_NEAR(a[3].sum(), 0.0, 1e-12);                   // ∫ N' N summed = 0
     EXPECT_LT((a[0] - a[0].transpose()).norm(), 1e-14);
-    EXPECT_LT((a[1] - a[3].transpose()).norm(), 1e-14);     // A_01 = A_10ᵀ
+    EXPECT_LT((a[1] - a[3].transpose()).norm(), 1e-14);  // A_01 = A_10ᵀ
     // ∫ y N_j' against the nodal y: Σ_j y_j N_j' = 1, so Σ_ij y_j A_11(j,i) y_i = ∫ 1 = L.
     Eigen::VectorXd y(p + 1);
     for (int j = 0; j <= p; ++j) y[j] = l * j / p;
@@ -115,8 +115,8 @@ TEST(CufBeam, ElementMatricesAreSymmetricAndRigidMotionsCostNothing) {
   }
   auto le = make_beam(rect, ExpansionKind::lagrange, 0, 3);
   const std::vector<std::function<Vec3(const Vec3&)>> rigid{
-      [](const Vec3&) { return Vec3(1, 0, 0); }, [](const Vec3&) { return Vec3(0, 1, 0); },
-      [](const Vec3&) { return Vec3(0, 0, 1); }, [](const Vec3& x) { return Vec3(-x[1], x[0], 0); },
+      [](const Vec3&) { return Vec3(1, 0, 0); },          [](const Vec3&) { return Vec3(0, 1, 0); },
+      [](const Vec3&) { return Vec3(0, 0, 1); },          [](const Vec3& x) { return Vec3(-x[1], x[0], 0); },
       [](const Vec3& x) { return Vec3(0, -x[2], x[1]); }, [](const Vec3& x) { return Vec3(x[2], 0, -x[0]); }};
   Eigen::MatrixXd ke;
   le->element_matrix(0, ke);

@@ -11,8 +11,8 @@
 #include "core/scene.hpp"
 #include "geometry/quadrature.hpp"
 #include "geometry/section_gmsh.hpp"
-#include "tests/support/test_support.hpp"
 #include "render/vtu_writer.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace peribeam {
 namespace {
@@ -39,9 +39,9 @@ double min_jacobian(const SectionMesh& m) {
 }
 
 struct EdgeStats {
-  int boundary = 0;        ///< edges used by one cell
-  int interior = 0;        ///< edges used by two cells
-  int over_shared = 0;     ///< edges used by more than two cells (never valid)
+  int boundary = 0;           ///< edges used by one cell
+  int interior = 0;           ///< edges used by two cells
+  int over_shared = 0;        ///< edges used by more than two cells (never valid)
   double boundary_chord = 0;  ///< summed corner-to-corner length of the boundary edges
 };
 
@@ -53,10 +53,10 @@ EdgeStats edge_stats(const SectionMesh& m) {
   for (const auto& cell : m.cells) {
     std::array<std::vector<int>, 4> e;
     for (int k = 0; k <= p; ++k) {
-      e[0].push_back(cell[k]);                // η = −1
-      e[1].push_back(cell[p + n1 * k]);       // ξ = +1
-      e[2].push_back(cell[k + n1 * p]);       // η = +1
-      e[3].push_back(cell[n1 * k]);           // ξ = −1
+      e[0].push_back(cell[k]);           // η = −1
+      e[1].push_back(cell[p + n1 * k]);  // ξ = +1
+      e[2].push_back(cell[k + n1 * p]);  // η = +1
+      e[3].push_back(cell[n1 * k]);      // ξ = −1
     }
     for (auto& v : e) {
       const double len = (m.nodes[v.front()] - m.nodes[v.back()]).norm();
@@ -148,7 +148,8 @@ TEST(Sections, NodesAreInTensorProductOrder) {
         for (int i = 0; i <= p; ++i) {
           const double u = static_cast<double>(i) / p, v = static_cast<double>(j) / p;
           const Eigen::Vector2d want = x00 + u * (x10 - x00) + v * (x01 - x00);
-          EXPECT_LT((m.nodes[cell[i + n1 * j]] - want).norm(), 1e-12) << "order " << p << " cell " << c << " node " << i << "," << j;
+          EXPECT_LT((m.nodes[cell[i + n1 * j]] - want).norm(), 1e-12)
+              << "order " << p << " cell " << c << " node " << i << "," << j;
         }
       // Counter-clockwise: ξ then η is a right-handed pair.
       const Eigen::Vector2d a = x10 - x00, b = x01 - x00;
@@ -338,7 +339,8 @@ TEST(Sections, PolygonAndUnion) {
     EXPECT_NEAR(compute_properties(r).area, 6, 1e-10);
   }
 
-  OutlinePart flange{"flange", {{-2, 2}, {2, 2}, {2, 2.5}, {-2, 2.5}}}, web{"web", {{-0.25, 0}, {0.25, 0}, {0.25, 2}, {-0.25, 2}}};
+  OutlinePart flange{"flange", {{-2, 2}, {2, 2}, {2, 2.5}, {-2, 2.5}}},
+      web{"web", {{-0.25, 0}, {0.25, 0}, {0.25, 2}, {-0.25, 2}}};
   SectionMesh u = mesh_outlines({flange, web}, {{"all", {"flange", "web"}}}, 0.25, 2, false);
   EXPECT_EQ(u.part_names, (std::vector<std::string>{"flange", "web"}));
   EXPECT_EQ(u.parts_named("all"), (std::vector<int>{0, 1}));
@@ -412,7 +414,8 @@ TEST(Sections, BadInputMessages) {
   std::string key;
   ISectionSpec wide;
   wide.web_thickness = 50;
-  EXPECT_NE(section_error([&] { i_section_blocks(wide); }, &key).find("thinner than the flanges are wide"), std::string::npos);
+  EXPECT_NE(section_error([&] { i_section_blocks(wide); }, &key).find("thinner than the flanges are wide"),
+            std::string::npos);
   EXPECT_EQ(key, "web_thickness");
   EXPECT_NE(section_error([&] { rectangle_blocks({0, 1, 1, 1}); }, &key).find("must be positive"), std::string::npos);
   EXPECT_EQ(key, "width");
@@ -490,7 +493,9 @@ sections:
   EXPECT_EQ(s->mesh.cells.size(), 10u);  // 10 along x from the size, 1 along z as written
   EXPECT_NEAR(s->properties.centroid[0], 5, 1e-12);
   EXPECT_NEAR(s->properties.centroid[1], 1, 1e-12);
-  auto a = make_from_scene("sections:\n  a: {type: annulus, outer_radius: 1, inner_radius: 0.9, mesh: {element_size: 0.1}}\n", "a");
+  auto a =
+      make_from_scene("sections:\n  a: {type: annulus, outer_radius: 1, inner_radius: 0.9, mesh: {element_size: 0.1}}\n",
+                      "a");
   ASSERT_TRUE(a);
   EXPECT_EQ(a->mesh.cells.size(), 64u);  // 4·ceil((π/2)/0.1) = 64 around, 1 through the wall
   auto f = make_from_scene("sections:\n  t: {type: import, file: ../sections/t_section.geo, mesh: {element: L4}}\n", "t");
@@ -512,9 +517,10 @@ sections:
   ASSERT_TRUE(s);
   EXPECT_EQ(s->mesh.cells.size(), 2u * 11 + 2);  // two flanges of 5 + 1 + 5 cells, the web's 2
   try {
-    make_from_scene("sections:\n  i: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, "
-                    "height: 47,\n      mesh: {element_size: 4, divisions: {flange: [3, 1.5, 3]}}}\n",
-                    "i");
+    make_from_scene(
+        "sections:\n  i: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, "
+        "height: 47,\n      mesh: {element_size: 4, divisions: {flange: [3, 1.5, 3]}}}\n",
+        "i");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scene.yaml:3:"), std::string::npos) << e.what();
@@ -525,16 +531,18 @@ sections:
 // Requirement: geometry errors found by the plugin point at the scene line of the offending value.
 TEST(SectionPlugin, ErrorsAreLocated) {
   try {
-    make_from_scene("sections:\n  i:\n    type: i_section\n    flange_width: 4\n    flange_thickness: 1\n    web_thickness: 5\n"
-                    "    height: 10\n",
-                    "i");
+    make_from_scene(
+        "sections:\n  i:\n    type: i_section\n    flange_width: 4\n    flange_thickness: 1\n    web_thickness: 5\n"
+        "    height: 10\n",
+        "i");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scene.yaml:6:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("thinner"), std::string::npos) << e.what();
   }
   try {
-    make_from_scene("sections:\n  c:\n    type: circle\n    radius: 1\n    mesh:\n      divisions: {circumferential: 10}\n", "c");
+    make_from_scene("sections:\n  c:\n    type: circle\n    radius: 1\n    mesh:\n      divisions: {circumferential: 10}\n",
+                    "c");
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scene.yaml:6:"), std::string::npos) << e.what();

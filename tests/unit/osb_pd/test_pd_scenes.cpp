@@ -37,7 +37,8 @@ std::string run_scene(const std::string& body, const std::string& rest, RunResul
   }
 }
 
-const std::string kBlock = "{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]}}";
+const std::string kBlock =
+    "{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]}}";
 
 }  // namespace
 
@@ -46,7 +47,8 @@ TEST(PdScenes, DistributedForceAndClampedLayerSolve) {
   const std::string err = run_scene(kBlock, R"(
 constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]
 loads: [{type: distributed_force, body: b, at: {y: [7, 8]}, total_force: [0, 10, 0]}]
-)", &r);
+)",
+                                    &r);
   ASSERT_EQ(err, "");
   EXPECT_EQ(r.results.bodies.at("b").facts["particles"], 4 * 8 * 4);
   EXPECT_EQ(r.results.bodies.at("b").facts["surface_correction"]["type"], "none");
@@ -86,7 +88,9 @@ TEST(PdScenes, BodyForceResultantIsDensityTimesVolume) {
   ASSERT_EQ(run_scene(kBlock, R"(
 constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]
 loads: [{type: body_force, body: b, at: {y: [4, 8]}, force_density: [0, 0, -2]}]
-)", &r), "");
+)",
+                      &r),
+            "");
   // Layers y = 4.5 … 7.5: 4 layers of 16 particles of volume 1: resultant −2·64 (relative 1e-12).
   EXPECT_NEAR(r.results.loads.applied_force[2], -128.0, 1e-10);
 }
@@ -94,13 +98,19 @@ loads: [{type: body_force, body: b, at: {y: [4, 8]}, force_density: [0, 0, -2]}]
 TEST(PdScenes, GuardsNameWhatIsWrong) {
   const std::string hold = "constraints: [{type: clamp, body: b, at: {y: [0, 2]}}]\n";
   // δ < Δx.
-  std::string e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 0.5, region: {type: box, min: [0, 0, 0], max: [4, 4, 4]}}", hold);
+  std::string e =
+      run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 0.5, region: {type: box, min: [0, 0, 0], max: [4, 4, 4]}}",
+                hold);
   EXPECT_NE(e.find("smaller than the spacing"), std::string::npos) << e;
   EXPECT_NE(e.find("'b'"), std::string::npos) << e;
-  e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon_factor: 0.5, region: {type: box, min: [0, 0, 0], max: [4, 4, 4]}}", hold);
+  e = run_scene(
+      "{type: osb_pd, material: m, spacing: 1, horizon_factor: 0.5, region: {type: box, min: [0, 0, 0], max: [4, 4, 4]}}",
+      hold);
   EXPECT_NE(e.find("horizon"), std::string::npos) << e;
   // An empty region (a box thinner than Δx between grid points).
-  e = run_scene("{type: osb_pd, material: m, spacing: 1, origin: [0, 0, 0], region: {type: box, min: [0.1, 0, 0], max: [0.2, 4, 4]}}", hold);
+  e = run_scene(
+      "{type: osb_pd, material: m, spacing: 1, origin: [0, 0, 0], region: {type: box, min: [0.1, 0, 0], max: [0.2, 4, 4]}}",
+      hold);
   EXPECT_NE(e.find("no grid point"), std::string::npos) << e;
   // No constraint at all (the kernel's check) and too few (only z fixed: 3 of 6 rigid motions held).
   e = run_scene(kBlock, "");
@@ -108,18 +118,22 @@ TEST(PdScenes, GuardsNameWhatIsWrong) {
   e = run_scene(kBlock, "constraints: [{type: fix, body: b, at: {y: [0, 2]}, components: [z]}]\n");
   EXPECT_NE(e.find("held against only 3 of its 6"), std::string::npos) << e;
   // A crack through the whole section at y = 4 leaves the upper piece free: the message names the piece.
-  e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]},"
-                " cracks: [{type: plane_patch, vertices: [-1, 4, -1, 5, 4, -1, 5, 4, 5, -1, 4, 5]}]}", hold);
+  e = run_scene(
+      "{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]},"
+      " cracks: [{type: plane_patch, vertices: [-1, 4, -1, 5, 4, -1, 5, 4, 5, -1, 4, 5]}]}",
+      hold);
   EXPECT_NE(e.find("piece"), std::string::npos) << e;
   EXPECT_NE(e.find("64 particles"), std::string::npos) << e;
   // A line of particles (one particle thick): bonds in one direction only.
-  e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [1, 8, 1]}}", hold);
+  e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [1, 8, 1]}}",
+                hold);
   EXPECT_NE(e.find("fewer than three independent directions"), std::string::npos) << e;
   // A load on a region with no particle.
   e = run_scene(kBlock, hold + "loads: [{type: distributed_force, body: b, at: {y: 20}, total_force: [0, 1, 0]}]\n");
   EXPECT_NE(e.find("selects no particle"), std::string::npos) << e;
   // Bond-based PD with ν ≠ 1/4.
-  e = run_scene("{type: bond_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]}}", hold);
+  e = run_scene("{type: bond_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]}}",
+                hold);
   EXPECT_NE(e.find("ν = 1/4"), std::string::npos) << e;
 }
 
@@ -138,9 +152,10 @@ TEST(PdScenes, IsolatedParticleIsNamed) {
   for (int base : {0, 8})
     for (const auto& f : t) o << "3 " << f[0] + base << " " << f[1] + base << " " << f[2] + base << "\n";
   o.close();
-  std::string e = run_scene("{type: osb_pd, material: m, spacing: 1, horizon: 2, origin: [0.5, 0.5, 0.5], region: {type: surface_file, file: " +
-                                (dir / "two.off").string() + "}}",
-                            "constraints: [{type: clamp, body: b, at: {x: [0, 1]}}]\n");
+  std::string e = run_scene(
+      "{type: osb_pd, material: m, spacing: 1, horizon: 2, origin: [0.5, 0.5, 0.5], region: {type: surface_file, file: " +
+          (dir / "two.off").string() + "}}",
+      "constraints: [{type: clamp, body: b, at: {x: [0, 1]}}]\n");
   EXPECT_NE(e.find("1 particle(s) have no bonds"), std::string::npos) << e;
   EXPECT_NE(e.find("ids 4"), std::string::npos) << e;
 }

@@ -53,14 +53,16 @@ Eigen::MatrixXd dense_stiffness(const PdBody& b, bool preconditioner = false) {
     }
     for (std::size_t a = 0; a < nodes.size(); ++a)
       for (std::size_t c = 0; c < nodes.size(); ++c)
-        k.block<3, 3>(3 * Eigen::Index(nodes[a]), 3 * Eigen::Index(nodes[c])) += ke.block<3, 3>(3 * Eigen::Index(a), 3 * Eigen::Index(c));
+        k.block<3, 3>(3 * Eigen::Index(nodes[a]), 3 * Eigen::Index(nodes[c])) +=
+            ke.block<3, 3>(3 * Eigen::Index(a), 3 * Eigen::Index(c));
   }
   return k;
 }
 
 Eigen::VectorXd force(const PdBody& b, const Eigen::VectorXd& u) {
   Eigen::VectorXd f(u.size());
-  internal_force(b.model(), std::span<const double>(u.data(), std::size_t(u.size())), std::span<double>(f.data(), std::size_t(f.size())));
+  internal_force(b.model(), std::span<const double>(u.data(), std::size_t(u.size())),
+                 std::span<double>(f.data(), std::size_t(f.size())));
   return f;
 }
 
@@ -115,7 +117,9 @@ TEST(PdStiffness, EqualsFiniteDifferencesOfInternalForce) {
           o.surface_correction = corr == 1;
           o.affine_correction = corr == 2;
           // A crack patch across the middle of x (between lattice planes x = 1 and 2), not cutting the body apart.
-          if (crack) o.cracks.push_back(polygon_crack({Vec3(1.5, -1, -1), Vec3(1.5, 2.5, -1), Vec3(1.5, 2.5, 1.6), Vec3(1.5, -1, 1.6)}, "c"));
+          if (crack)
+            o.cracks.push_back(
+                polygon_crack({Vec3(1.5, -1, -1), Vec3(1.5, 2.5, -1), Vec3(1.5, 2.5, 1.6), Vec3(1.5, -1, 1.6)}, "c"));
           // A random grid may leave a corner particle with coplanar bonds (rejected by the guard): draw again.
           std::unique_ptr<PdBody> bp;
           while (!bp) {
@@ -201,7 +205,9 @@ TEST(PdStiffness, BondPreconditionerBoundsTheStiffness) {
         o.horizon = 2.0;
         o.influence = in;
         o.partial_volumes = partial;
-        if (partial) o.cracks.push_back(polygon_crack({Vec3(2.5, -1, -1), Vec3(2.5, 1.5, -1), Vec3(2.5, 1.5, 5), Vec3(2.5, -1, 5)}, "c"));
+        if (partial)
+          o.cracks.push_back(
+              polygon_crack({Vec3(2.5, -1, -1), Vec3(2.5, 1.5, -1), Vec3(2.5, 1.5, 5), Vec3(2.5, -1, 5)}, "c"));
         std::unique_ptr<PdBody> bp;
         for (int attempt = 0; !bp && attempt < 50; ++attempt) {
           try {
@@ -220,7 +226,8 @@ TEST(PdStiffness, BondPreconditionerBoundsTheStiffness) {
             for (int c = 0; c < 3; ++c) free.push_back(Eigen::Index(3 * q + c));
         const Eigen::MatrixXd kf = k(free, free), pf = p(free, free);
         // (GeneralizedSelfAdjointEigenSolver does not report a failed Cholesky factor of pf.)
-        ASSERT_EQ(Eigen::LLT<Eigen::MatrixXd>(pf).info(), Eigen::Success) << "P is not positive definite on the clamped grid";
+        ASSERT_EQ(Eigen::LLT<Eigen::MatrixXd>(pf).info(), Eigen::Success)
+            << "P is not positive definite on the clamped grid";
         Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(kf, pf, Eigen::EigenvaluesOnly);
         ASSERT_EQ(ges.info(), Eigen::Success);
         const double rho = 2 * (1 + nu) / (5 * (1 - 2 * nu));
@@ -229,10 +236,8 @@ TEST(PdStiffness, BondPreconditionerBoundsTheStiffness) {
         EXPECT_GE(ev.minCoeff(), lo * (1 - 1e-9)) << "nu " << nu << " influence " << int(in) << " partial " << partial;
         EXPECT_LE(ev.maxCoeff(), hi * (1 + 1e-9)) << "nu " << nu << " influence " << int(in) << " partial " << partial;
         // And P is not K in disguise: off ν = 1/4 the spectrum nearly spans the bound (pure dilatation).
-        if (std::abs(nu - 0.25) > 1e-12)
-          EXPECT_GT(ev.maxCoeff() - ev.minCoeff(), 0.9 * (hi - lo));
-        else
-          EXPECT_LE((k - p).cwiseAbs().maxCoeff(), 1e-12 * k.cwiseAbs().maxCoeff());
+        if (std::abs(nu - 0.25) > 1e-12) EXPECT_GT(ev.maxCoeff() - ev.minCoeff(), 0.9 * (hi - lo));
+        else EXPECT_LE((k - p).cwiseAbs().maxCoeff(), 1e-12 * k.cwiseAbs().maxCoeff());
       }
 }
 

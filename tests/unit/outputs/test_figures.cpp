@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "tests/support/test_support.hpp"
-#include "render/figures.hpp"
 #include "plugins/outputs/outputs.hpp"
+#include "render/figures.hpp"
 #include "render/vtu_writer.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace peribeam {
 namespace {
@@ -172,7 +172,8 @@ TEST(Figures, DeformedDiffersFromUndeformed) {
   g.cell_types = {VtuCell::hexahedron};
   g.cells = {{0, 1, 2, 3, 4, 5, 6, 7}};
   VtuArray u{"displacement", 3, {}}, f{"field", 1, {}};
-  for (int k = 0; k < 8; ++k) u.values.insert(u.values.end(), {k >= 4 ? 0.5 : 0.0, 0.0, 0.0}), f.values.push_back(k >= 4 ? 0.5 : 0.0);
+  for (int k = 0; k < 8; ++k)
+    u.values.insert(u.values.end(), {k >= 4 ? 0.5 : 0.0, 0.0, 0.0}), f.values.push_back(k >= 4 ? 0.5 : 0.0);
   g.point_data = {u, f};
   FigureStyle style;
   style.width = 200;

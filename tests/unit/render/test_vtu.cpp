@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "tests/support/test_support.hpp"
 #include "render/vtu_writer.hpp"
+#include "tests/support/test_support.hpp"
 
 using namespace peribeam;
 
@@ -28,8 +28,7 @@ TEST(Vtu, RoundTripThroughVtk) {
   EXPECT_EQ(r.point_data[0].name, "displacement");
   EXPECT_EQ(r.point_data[0].values, g.point_data[0].values);
   EXPECT_EQ(r.cell_data[0].values, g.cell_data[0].values);
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    EXPECT_EQ(e.path().filename(), "a.vtu");
+  for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "a.vtu");
   write_pvd(dir / "run.pvd", {"a.vtu"});
   std::ifstream in(dir / "run.pvd");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/test_support.hpp"
 #include "render/figures.hpp"
+#include "tests/support/test_support.hpp"
 
 using namespace peribeam;
 
@@ -40,7 +40,8 @@ TEST(Bench, TwoModelLadderAgainstCommandLineReference) {
   const auto dir = test::temp_dir("bench");
   const auto ladder = write_ladder(dir, kTwoModels);
   const auto out = dir / "out";
-  auto r = test::run_peribeam("bench '" + ladder.string() + "' -o '" + out.string() + "' -q --reference tip=-0.5758,mid=-0.18");
+  auto r =
+      test::run_peribeam("bench '" + ladder.string() + "' -o '" + out.string() + "' -q --reference tip=-0.5758,mid=-0.18");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| TE-1 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| TE-3 |"), std::string::npos);
@@ -60,8 +61,8 @@ TEST(Bench, TwoModelLadderAgainstCommandLineReference) {
     // The error column is |u − u_ref| / |u_ref| of the probe values it reports.
     const double tip = m["values"]["tip"].get<double>();
     EXPECT_NEAR(m["errors"]["tip"].get<double>(), std::abs(tip + 0.5758) / 0.5758, 1e-12);
-    EXPECT_NEAR(m["max_error"].get<double>(),
-                std::max(m["errors"]["tip"].get<double>(), m["errors"]["mid"].get<double>()), 1e-15);
+    EXPECT_NEAR(m["max_error"].get<double>(), std::max(m["errors"]["tip"].get<double>(), m["errors"]["mid"].get<double>()),
+                1e-15);
     any_pareto = any_pareto || m["pareto"].get<bool>();
   }
   EXPECT_TRUE(any_pareto);  // the fastest model is always on the front
@@ -90,8 +91,10 @@ TEST(Bench, BadLadderFailsWithLocation) {
   EXPECT_NE(r.err.find("ladder.yaml:4:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown key 'sett'"), std::string::npos) << r.err;
   // A model that fails is reported in its row and makes the command exit 1.
-  auto f = test::run_peribeam("bench '" + write_ladder(dir, "probes: [tip]\nmodels:\n  - {name: bad, set: [\"bodies.beam.axis.elements=0\"]}\n").string() +
-                              "' -o '" + (dir / "out").string() + "' --no-figures");
+  auto f = test::run_peribeam(
+      "bench '" +
+      write_ladder(dir, "probes: [tip]\nmodels:\n  - {name: bad, set: [\"bodies.beam.axis.elements=0\"]}\n").string() +
+      "' -o '" + (dir / "out").string() + "' --no-figures");
   EXPECT_EQ(f.exit_code, 1);
   EXPECT_NE(f.out.find("| bad | failed: exit 2"), std::string::npos) << f.out;
   std::filesystem::remove_all(dir);

@@ -74,8 +74,8 @@ TEST(BeamTheory, SlenderCantileverMatchesTimoshenko) {
     EXPECT_NEAR(w / c.reference, 1.0, 0.005) << c.name << ": " << w << " vs " << c.reference;  // 0.5 %
   }
   // Poisson locking: TE-1 with the full 3D law is markedly too stiff.
-  auto locked = run_scene(kCantilever, {{"bodies.beam.expansion.order", "1"},
-                                        {"bodies.beam.expansion.poisson_correction", "off"}});
+  auto locked =
+      run_scene(kCantilever, {{"bodies.beam.expansion.order", "1"}, {"bodies.beam.expansion.poisson_correction", "off"}});
   EXPECT_LT(-probe(locked, "tip", 2), 0.9 * eb);
   auto corrected = run_scene(kCantilever, {{"bodies.beam.expansion.order", "1"}});
   EXPECT_EQ(corrected["bodies"]["beam"]["poisson_correction"], true);
@@ -127,23 +127,27 @@ TEST(BeamTheory, ShearLockingOfSlenderB2AndItsCure) {
   // Euler–Bernoulli deflection within 1 %.
   const double h = 0.1, l = 100, i = h * h * h * h / 12;
   const double eb = kP * l * l * l / (3 * kE * i);
-  const std::vector<Override> base{{"sections.sq.x", "[-0.05, 0.05]"},    {"sections.sq.z", "[-0.05, 0.05]"},
-                                   {"bodies.beam.axis.element", "B2"},    {"bodies.beam.axis.elements", "20"},
+  const std::vector<Override> base{{"sections.sq.x", "[-0.05, 0.05]"},
+                                   {"sections.sq.z", "[-0.05, 0.05]"},
+                                   {"bodies.beam.axis.element", "B2"},
+                                   {"bodies.beam.axis.elements", "20"},
                                    {"bodies.beam.expansion.order", "1"}};
   auto full = run_scene(kCantilever, base);
   auto sel = base;
   sel.push_back({"bodies.beam.axis.integration", "selective"});
   auto cured = run_scene(kCantilever, sel);
-  EXPECT_LT(-probe(full, "tip", 2), 0.5 * eb);                      // locked
-  EXPECT_NEAR(-probe(cured, "tip", 2) / eb, 1.0, 0.01);            // cured, 1 %
+  EXPECT_LT(-probe(full, "tip", 2), 0.5 * eb);           // locked
+  EXPECT_NEAR(-probe(cured, "tip", 2) / eb, 1.0, 0.01);  // cured, 1 %
 }
 
 TEST(BeamTheory, UniformLineLoadMatchesClosedForm) {
   // q along the whole slender cantilever: w(L) = q L⁴/(8 E I) (+ shear q L²/(2 κ G A), ~1e-4 here).
   const double q = 0.01, i = 1.0 / 12, g = kE / (2 * (1 + kNu)), kappa = 10 * (1 + kNu) / (12 + 11 * kNu);
   const double expected = q * std::pow(kL, 4) / (8 * kE * i) + q * kL * kL / (2 * kappa * g);
-  auto r = run_scene(kCantilever, {{"bodies.beam.axis.elements", "40"},
-                                   {"loads.0", "{type: line_load, body: beam, at: [0, 0], from: 0, to: 100, force_per_length: [0, 0, -0.01]}"}});
+  auto r = run_scene(kCantilever,
+                     {{"bodies.beam.axis.elements", "40"},
+                      {"loads.0",
+                       "{type: line_load, body: beam, at: [0, 0], from: 0, to: 100, force_per_length: [0, 0, -0.01]}"}});
   EXPECT_NEAR(-probe(r, "tip", 2) / expected, 1.0, 0.005);  // 0.5 %
   EXPECT_NEAR(r["loads"]["applied_force"][2].get<double>(), -q * kL, 1e-12);
 }

@@ -15,7 +15,6 @@ using namespace peribeam;
 
 namespace {
 
-
 double uz(const nlohmann::json& r, const char* probe) { return r["probes"][probe]["displacement"][2].get<double>(); }
 
 }  // namespace
@@ -33,12 +32,12 @@ TEST(IBeam, SeedDofCounts) {
 TEST(IBeam, LagrangeConvergesMonotonicallyUnderSectionRefinement) {
   std::vector<double> b, a;
   for (int level : {1, 2, 4}) {
-    auto r = test::run_shipped_scene("ibeam_l9.yaml",
-                         {{"sections.ibeam.mesh.divisions.flange", "[" + std::to_string(2 * level) + ", " +
-                                                                        std::to_string(level) + ", " +
-                                                                        std::to_string(2 * level) + "]"},
-                          {"sections.ibeam.mesh.divisions.flange_thickness", std::to_string(level)},
-                          {"sections.ibeam.mesh.divisions.web", std::to_string(4 * level)}});
+    auto r =
+        test::run_shipped_scene("ibeam_l9.yaml", {{"sections.ibeam.mesh.divisions.flange",
+                                                   "[" + std::to_string(2 * level) + ", " + std::to_string(level) + ", " +
+                                                       std::to_string(2 * level) + "]"},
+                                                  {"sections.ibeam.mesh.divisions.flange_thickness", std::to_string(level)},
+                                                  {"sections.ibeam.mesh.divisions.web", std::to_string(4 * level)}});
     b.push_back(-uz(r, "B"));
     a.push_back(-uz(r, "A"));
   }
@@ -52,7 +51,8 @@ TEST(IBeam, LagrangeConvergesMonotonicallyUnderSectionRefinement) {
 
 TEST(IBeam, TaylorConvergesMonotonicallyWithOrder) {
   std::vector<double> b;
-  for (int n = 2; n <= 6; ++n) b.push_back(-uz(test::run_shipped_scene("ibeam_te1.yaml", {{"bodies.beam.expansion.order", std::to_string(n)}}), "B"));
+  for (int n = 2; n <= 6; ++n)
+    b.push_back(-uz(test::run_shipped_scene("ibeam_te1.yaml", {{"bodies.beam.expansion.order", std::to_string(n)}}), "B"));
   for (std::size_t k = 1; k < b.size(); ++k) EXPECT_GT(b[k], b[k - 1]) << "TE-" << k + 2;
   // Every TE stays below the refined LE value (TE spaces are smooth over the whole section).
   auto le = test::run_shipped_scene("ibeam_l9.yaml");

@@ -18,7 +18,6 @@ using namespace peribeam;
 
 namespace {
 
-
 double uz(const nlohmann::json& r, const char* probe) { return r["probes"][probe]["displacement"][2].get<double>(); }
 
 }  // namespace
@@ -32,8 +31,8 @@ TEST(IBeamCalculix, RefinedLagrangeWithinTwoPercentAndTaylorErrorsExplained) {
   const double b_ref = ref["best_estimate"]["B"]["uz"].get<double>();
 
   auto fine = test::run_shipped_scene("ibeam_l9.yaml", {{"sections.ibeam.mesh.divisions.flange", "[4, 2, 4]"},
-                                            {"sections.ibeam.mesh.divisions.flange_thickness", "2"},
-                                            {"sections.ibeam.mesh.divisions.web", "8"}});
+                                                        {"sections.ibeam.mesh.divisions.flange_thickness", "2"},
+                                                        {"sections.ibeam.mesh.divisions.web", "8"}});
   EXPECT_NEAR(uz(fine, "A") / a_ref, 1.0, 0.02);  // 2 %
   EXPECT_NEAR(uz(fine, "B") / b_ref, 1.0, 0.02);  // 2 %
 

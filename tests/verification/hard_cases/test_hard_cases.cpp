@@ -33,29 +33,31 @@ double tip_w(const nlohmann::json& r) { return -r["probes"]["tip"]["displacement
 /// Prints one line of the hard-case table and returns the relative error.
 double report(const std::string& name, double value, double reference, const nlohmann::json& r) {
   const double err = value / reference - 1;
-  std::printf("[hard] %-44s value %.6e  ref %.6e  err %+.2e  backward %.1e  rcond %.1e\n", name.c_str(), value,
-              reference, err, r["solver"]["backward_error"].get<double>(), r["solver"]["rcond"].get<double>());
+  std::printf("[hard] %-44s value %.6e  ref %.6e  err %+.2e  backward %.1e  rcond %.1e\n", name.c_str(), value, reference,
+              err, r["solver"]["backward_error"].get<double>(), r["solver"]["rcond"].get<double>());
   return err;
 }
 
 /// Square h × h cantilever along y of length L under a tip shear of 1 N (test_rectangle: no gmsh).
-std::string cantilever(double h, double l, double nu, const std::string& expansion, int elements,
-                       const std::string& element, const std::string& integration, int cells = 2) {
+std::string cantilever(double h, double l, double nu, const std::string& expansion, int elements, const std::string& element,
+                       const std::string& integration, int cells = 2) {
   const std::string half = std::to_string(h / 2);
   return "materials:\n  m: {type: isotropic, youngs_modulus: 70000, poisson_ratio: " + std::to_string(nu) +
          "}\n"
-         "sections:\n  sq: {type: test_rectangle, x: [-" + half + ", " + half + "], z: [-" + half + ", " + half +
-         "], nx: " + std::to_string(cells) + ", nz: " + std::to_string(cells) +
+         "sections:\n  sq: {type: test_rectangle, x: [-" +
+         half + ", " + half + "], z: [-" + half + ", " + half + "], nx: " + std::to_string(cells) +
+         ", nz: " + std::to_string(cells) +
          ", order: 2}\n"
-         "bodies:\n  beam: {type: cuf_beam, section: sq, material: m, expansion: " + expansion +
-         ",\n         axis: {from: 0, to: " + std::to_string(l) + ", elements: " + std::to_string(elements) +
+         "bodies:\n  beam: {type: cuf_beam, section: sq, material: m, expansion: " +
+         expansion + ",\n         axis: {from: 0, to: " + std::to_string(l) + ", elements: " + std::to_string(elements) +
          ", element: " + element + ", integration: " + integration +
          "}}\n"
          "constraints:\n  - {type: clamp, body: beam, at: {y: 0}}\n"
-         "loads:\n  - {type: surface_traction, body: beam, y: " + std::to_string(l) +
+         "loads:\n  - {type: surface_traction, body: beam, y: " +
+         std::to_string(l) +
          ", total_force: [0, 0, -1]}\n"
-         "probes:\n  tip: [0, " + std::to_string(l) + ", 0]\n  top_mid: [0, " + std::to_string(l / 2) + ", " + half +
-         "]\n";
+         "probes:\n  tip: [0, " +
+         std::to_string(l) + ", 0]\n  top_mid: [0, " + std::to_string(l / 2) + ", " + half + "]\n";
 }
 
 /// Timoshenko tip deflection of a square cantilever under a tip shear P = 1 (κ of the rectangle).
@@ -91,13 +93,13 @@ TEST(HardCases, SlenderBeamShearLockingAndCure) {
         EXPECT_LT(full["solver"]["backward_error"].get<double>(), 1e-14) << tag;
         EXPECT_LT(sel["solver"]["backward_error"].get<double>(), 1e-14) << tag;
         if (std::string(el) == "B2") {
-          EXPECT_LT(tip_w(full), 0.01 * ref) << tag;                                  // locked
-          EXPECT_NEAR(tip_w(sel) / ref, 1 - 1.0 / (4.0 * n * n), 1e-4) << tag;        // cured
+          EXPECT_LT(tip_w(full), 0.01 * ref) << tag;                            // locked
+          EXPECT_NEAR(tip_w(sel) / ref, 1 - 1.0 / (4.0 * n * n), 1e-4) << tag;  // cured
         } else {
           if (order == 2 && n == 5) {
             EXPECT_LT(e_full, -0.005) << tag;  // mild locking
           }
-          EXPECT_NEAR(e_sel, 0, 1e-4) << tag;                                           // cured
+          EXPECT_NEAR(e_sel, 0, 1e-4) << tag;  // cured
         }
       }
     }
@@ -166,8 +168,8 @@ probes:
 )");
   const double j = std::numbers::pi * (std::pow(r_out, 4) - std::pow(r_in, 4)) / 2;
   const double twist = 4 * r_out * 1.0 * (l / 2) / (g * j);  // about −y at mid-span
-  const double e_t = report("thin tube t/r=1/100 torsion", -t["probes"]["top"]["displacement"][0].get<double>() / r_out,
-                            twist, t);
+  const double e_t =
+      report("thin tube t/r=1/100 torsion", -t["probes"]["top"]["displacement"][0].get<double>() / r_out, twist, t);
   EXPECT_NEAR(e_t, 0, 0.01);
   // Bending: a tip shear of 1 N spread over the end section.
   auto b = run_scene(head + R"(
@@ -205,7 +207,7 @@ TEST(HardCases, HighTaylorOrders) {
 namespace {
 
 struct PatchResult {
-  double error;     // max |u − H x| over the free particles / max |H x|
+  double error;  // max |u − H x| over the free particles / max |H x|
   SolveStats stats;
   std::size_t free_particles;
 };
@@ -336,15 +338,17 @@ TEST(HardCases, PeridynamicHorizonOfOneSpacing) {
     EXPECT_NE(what.find("PD body 'b'"), std::string::npos) << what;
     EXPECT_NE(what.find("mechanism"), std::string::npos) << what;
   }
-  auto warned = test::run_scene_text(k, std::string(kPdHead) +
-                                            "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 1, partial_volumes: true, " +
-                                            box + kPdRest)
-                    .results;
+  auto warned =
+      test::run_scene_text(k, std::string(kPdHead) +
+                                  "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 1, partial_volumes: true, " +
+                                  box + kPdRest)
+          .results;
   ASSERT_EQ(warned.warnings.size(), 1u);
   EXPECT_NE(warned.warnings[0].find("< 2Δx"), std::string::npos) << warned.warnings[0];
-  auto quiet = test::run_scene_text(k, std::string(kPdHead) + "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 3, " +
-                                           box + kPdRest)
-                   .results;
+  auto quiet =
+      test::run_scene_text(k, std::string(kPdHead) + "  b: {type: osb_pd, material: m, spacing: 1, horizon_factor: 3, " +
+                                  box + kPdRest)
+          .results;
   EXPECT_TRUE(quiet.warnings.empty());
 }
 
@@ -353,9 +357,12 @@ TEST(HardCases, PeridynamicHorizonOfOneSpacing) {
 // and its particle count, and no results.json is written.
 TEST(HardCases, CrackThatFreesAPieceIsAClearError) {
   const auto dir = test::temp_dir("hard_crack");
-  const auto scene = test::write_text(dir / "crack.yaml", std::string(kPdHead) +
-      "  b: {type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]},\n"
-      "      cracks: [{type: plane_patch, vertices: [-1, 4, -1, 5, 4, -1, 5, 4, 5, -1, 4, 5]}]}\n" + kPdRest);
+  const auto scene = test::write_text(
+      dir / "crack.yaml",
+      std::string(kPdHead) +
+          "  b: {type: osb_pd, material: m, spacing: 1, horizon: 2, region: {type: box, min: [0, 0, 0], max: [4, 8, 4]},\n"
+          "      cracks: [{type: plane_patch, vertices: [-1, 4, -1, 5, 4, -1, 5, 4, 5, -1, 4, 5]}]}\n" +
+          kPdRest);
   auto r = test::run_peribeam("run '" + scene.string() + "' -o '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("'b'"), std::string::npos) << r.err;
@@ -400,8 +407,8 @@ double tip_v(const nlohmann::json& r) { return r["probes"]["tip"]["displacement"
 // the beam's ends act on it as rigid plates: its elongation scales exactly with 1/E_pd (the tip
 // moves 10× as far at 1e-6 as at 1e-5, to 1e-4), and it is stiffer than F·20/(E_pd A): this
 // coarse block (4 particles across, δ = 2Δx) has a large lattice/surface error (36 % measured), and
-// the rigid end plates restrain its contraction. Either way the interface forces balance the load to 1e-6 and the backward error stays
-// below 1e-12 while rcond falls by orders of magnitude.
+// the rigid end plates restrain its contraction. Either way the interface forces balance the load to 1e-6 and the backward
+// error stays below 1e-12 while rcond falls by orders of magnitude.
 TEST(HardCases, MaterialContrastAcrossTheCoupling) {
   const double f = 10, a = 16, e = 75000;
   std::map<double, double> tip;
@@ -457,8 +464,9 @@ TEST(HardCases, OneLayerInterfaceZones) {
 // ties, and the same coupling given twice — each located at the constraint or coupling that conflicts.
 TEST(HardCases, RedundantConstraints) {
   auto base = run_scene(kBar);
-  auto twice = run_scene(kBar, {{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: clamp, body: beam, at: {y: 0}},"
-                                                " {type: fix, body: beam, at: {y: 0}, components: [z]}]"}});
+  auto twice = run_scene(kBar, {{"constraints",
+                                 "[{type: clamp, body: beam, at: {y: 0}}, {type: clamp, body: beam, at: {y: 0}},"
+                                 " {type: fix, body: beam, at: {y: 0}, components: [z]}]"}});
   EXPECT_NEAR(tip_v(twice) / tip_v(base), 1, 1e-12);
   EXPECT_EQ(twice["dofs"]["fixed"], base["dofs"]["fixed"]);
   auto refused = [&](const std::vector<Override>& set, const std::string& text) {
@@ -470,11 +478,15 @@ TEST(HardCases, RedundantConstraints) {
       EXPECT_FALSE(e.where().file.empty()) << "no FILE:LINE:COL: " << e.what();  // names the constraint or coupling
     }
   };
-  refused({{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: beam, at: {y: 0}, components: [z], value: [0, 0, 1]}]"}},
-          "two different values");
-  refused({{"constraints", "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: block, at: {y: 40}, components: [x]}]"}},
+  refused(
+      {{"constraints",
+        "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: beam, at: {y: 0}, components: [z], value: [0, 0, 1]}]"}},
+      "two different values");
+  refused({{"constraints",
+            "[{type: clamp, body: beam, at: {y: 0}}, {type: fix, body: block, at: {y: 40}, components: [x]}]"}},
           "which a constraint already fixes");
-  refused({{"couplings", "[{type: lagrange_multiplier, bodies: [beam, block]}, {type: lagrange_multiplier, bodies: [beam, block]}]"}},
+  refused({{"couplings",
+            "[{type: lagrange_multiplier, bodies: [beam, block]}, {type: lagrange_multiplier, bodies: [beam, block]}]"}},
           "couplings 0 and 1 both constrain");
 }
 
@@ -488,13 +500,19 @@ TEST(HardCases, MaterialContrastBetweenSectionParts) {
   const double e = 75000, nu = 0.2, contrast = 1e6, l = 1000, f = 30;
   auto scene = [&](const std::string& expansion, bool web_only) {
     return "materials:\n"
-           "  soft: {type: isotropic, youngs_modulus: " + std::to_string(e) + ", poisson_ratio: 0.2}\n"
-           "  stiff: {type: isotropic, youngs_modulus: " + std::to_string(e * contrast) + ", poisson_ratio: 0.2}\n"
+           "  soft: {type: isotropic, youngs_modulus: " +
+           std::to_string(e) +
+           ", poisson_ratio: 0.2}\n"
+           "  stiff: {type: isotropic, youngs_modulus: " +
+           std::to_string(e * contrast) +
+           ", poisson_ratio: 0.2}\n"
            "sections:\n"
            "  ibeam: {type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47,\n"
            "          mesh: {element: L9, divisions: {flange: [2, 1, 2], flange_thickness: 1, web: 4}}}\n"
            "bodies:\n"
-           "  beam: {type: cuf_beam, section: ibeam, material: soft, expansion: " + expansion + ",\n"
+           "  beam: {type: cuf_beam, section: ibeam, material: soft, expansion: " +
+           expansion +
+           ",\n"
            "         axis: {from: 0, to: 1000, elements: 10, element: B4},\n" +
            (web_only ? std::string("         remove: [{parts: [flanges], from: 0, to: 1000}],\n") : std::string()) +
            "         part_materials: [{parts: [web], material: stiff}]}\n"

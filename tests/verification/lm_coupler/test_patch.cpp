@@ -51,9 +51,10 @@ couplings:
 std::string coupled() {
   std::string s = kFe;
   const std::string axis = "axis: {from: 0, to: 100, elements: 10, element: B4}}";
-  s.replace(s.find(axis), axis.size(),
-            "axis: {from: 0, to: 100, elements: 10, element: B4},\n         remove: [{parts: [section], from: 40, to: 60}]}" +
-                std::string(kCoupledExtra));
+  s.replace(
+      s.find(axis), axis.size(),
+      "axis: {from: 0, to: 100, elements: 10, element: B4},\n         remove: [{parts: [section], from: 40, to: 60}]}" +
+          std::string(kCoupledExtra));
   s.replace(s.find("in_pd: [0.25, 50, 0.25]"), 23, "in_pd: {at: [0.25, 50, 0.25], body: block}");
   return s;
 }
@@ -62,9 +63,7 @@ RunResult run(const std::string& text, const std::vector<Override>& ov) {
   return test::run_scene_text(test::make_kernel(), text, ov);
 }
 
-double u(const RunResult& r, const char* probe, int c) {
-  return r.results.probes.at(probe).displacement[c];
-}
+double u(const RunResult& r, const char* probe, int c) { return r.results.probes.at(probe).displacement[c]; }
 
 }  // namespace
 
@@ -124,8 +123,7 @@ TEST(CouplingPatch, BondFactorCgUnderEliminationAgreesWithCholmod) {
   std::printf("[ bond_factor CG, coupled bar ] %ld iterations to 1e-9, u differs from CHOLMOD's by %.2e\n", it, diff);
   EXPECT_LT(diff, 1e-7);
   EXPECT_LE(it, 40);
-  EXPECT_LT(double(c.results.assembly.preconditioner_operator->matrix_nnz),
-            0.6 * double(c.results.assembly.matrix_nnz));
+  EXPECT_LT(double(c.results.assembly.preconditioner_operator->matrix_nnz), 0.6 * double(c.results.assembly.matrix_nnz));
   // Asked for a residual below the floor: accepted once the backward error is at round-off.
   cg.back() = {"solver", "{type: cg, preconditioner: bond_factor, tolerance: 1e-12}"};
   RunResult f = run(coupled(), cg);
@@ -217,9 +215,10 @@ TEST(CouplingPatch, StressContinuityAcrossTheInterface) {
         s_pd[ix * kCells + iz] += b.force[1] / kArea;
       }
       const double rms = rms_against_closed_form(s_pd, y0);
-      std::printf("[ stress continuity ] %s, y0 = %.2f: PD flux N %.6f V %.6f M %.6f (%zu bonds); beam at 40: N %.4f V %.4f "
-                  "M %.4f; sigma_yy RMS vs Saint-Venant: PD %.1f %%, beam (y = 40) %.1f %%\n",
-                  c.name, y0, f[1], f[2], m, cut.size(), n_fe, v_fe, m_fe, 100 * rms, 100 * rms_fe);
+      std::printf(
+          "[ stress continuity ] %s, y0 = %.2f: PD flux N %.6f V %.6f M %.6f (%zu bonds); beam at 40: N %.4f V %.4f "
+          "M %.4f; sigma_yy RMS vs Saint-Venant: PD %.1f %%, beam (y = 40) %.1f %%\n",
+          c.name, y0, f[1], f[2], m, cut.size(), n_fe, v_fe, m_fe, 100 * rms, 100 * rms_fe);
       if (bending) {
         EXPECT_NEAR(f[2], -1.0, 1e-6) << y0;
         EXPECT_NEAR(m, 100.0 - y0, 1e-6 * 60) << y0;
@@ -286,7 +285,8 @@ TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
       "probes:\n  tip: {at: [0, 100, 0], body: right}\n";
   for (const auto& [name, text] : {std::pair{"two blocks", two_blocks}, std::pair{"split beam", split}})
     for (int c : {1, 2}) {
-      const std::vector<Override> set = c == 2 ? std::vector<Override>{{"loads.0.total_force", "[0, 0, -1]"}} : std::vector<Override>{};
+      const std::vector<Override> set =
+          c == 2 ? std::vector<Override>{{"loads.0.total_force", "[0, 0, -1]"}} : std::vector<Override>{};
       const double load = c == 1 ? 10.0 : -1.0;
       RunResult fe = run(kFe, set);
       RunResult cp = run(text, set);
@@ -301,9 +301,7 @@ TEST(CouplingPatch, SeveralBlocksPerBeamAndABeamInSeveralBodies) {
         // block: ±load on its two ends; one-sided tie of the split beam: the load once).
         const double below = cj["force_on_particles_below_mid_y"][c].get<double>();
         const double above = cj["force_on_particles_above_mid_y"][c].get<double>();
-        EXPECT_NEAR(std::abs(below) + std::abs(above), blocks * std::abs(load),
-                    1e-6 * std::abs(load))
-            << name;
+        EXPECT_NEAR(std::abs(below) + std::abs(above), blocks * std::abs(load), 1e-6 * std::abs(load)) << name;
       }
     }
 }

@@ -165,8 +165,9 @@ TEST(ModalBeam, SlenderCantileverMatchesBeamTheory) {
     const auto ex = euler_bernoulli(ix, a, length, 3), ez = euler_bernoulli(iz, a, length, 3);
     double d = 0;
     for (int n = 0; n < 3; ++n) {
-      std::printf("[ modal ] L/h = %g, bending %d: x %.5f Hz (Timoshenko %.5f, EB %.5f), z %.5f Hz (Timoshenko %.5f, EB %.5f)\n",
-                  length / h, n + 1, fx[n], tx[n], ex[n], fz[n], tz[n], ez[n]);
+      std::printf(
+          "[ modal ] L/h = %g, bending %d: x %.5f Hz (Timoshenko %.5f, EB %.5f), z %.5f Hz (Timoshenko %.5f, EB %.5f)\n",
+          length / h, n + 1, fx[n], tx[n], ex[n], fz[n], tz[n], ez[n]);
       for (double ratio : {fx[n] / tx[n], fz[n] / tz[n], fx[n] / ex[n], fz[n] / ez[n]}) {
         EXPECT_NEAR(ratio, 1.0, 5e-3) << "L/h = " << length / h << ", mode " << n + 1;
         d = std::max(d, std::abs(ratio - 1));

@@ -35,9 +35,9 @@ std::map<std::string, double> families(const nlohmann::json& r) {
     const auto& a = m["probes"]["A"];
     const double ux = std::abs(a[0].get<double>()), uy = std::abs(a[1].get<double>()), uz = std::abs(a[2].get<double>());
     const std::string f = std::max({ux, uy, uz}) < 0.05 ? "torsion"
-                          : ux >= uy && ux >= uz    ? "bending_x"
-                          : uz >= uy                ? "bending_z"
-                                                    : "axial";
+                          : ux >= uy && ux >= uz        ? "bending_x"
+                          : uz >= uy                    ? "bending_z"
+                                                        : "axial";
     out[f + "_" + std::to_string(++count[f])] = m["frequency_hz"].get<double>();
   }
   return out;
@@ -78,8 +78,9 @@ TEST(ModalIBeam, TaylorConvergesInBendingAndMissesOpenSectionTorsion) {
   const std::vector<std::string> keys{"bending_x_1", "bending_z_1", "bending_x_2", "bending_z_2", "bending_x_3"};
   std::map<std::string, double> previous;
   for (int n = 2; n <= 5; ++n) {
-    const nlohmann::json r = test::run_shipped_scene(
-        "ibeam_modal_te.yaml", {{"bodies.beam.expansion", "{type: taylor, order: " + std::to_string(n) + "}"}});
+    const nlohmann::json r =
+        test::run_shipped_scene("ibeam_modal_te.yaml",
+                                {{"bodies.beam.expansion", "{type: taylor, order: " + std::to_string(n) + "}"}});
     const auto f = families(r);
     for (const auto& key : keys) {
       ASSERT_TRUE(f.count(key)) << "TE-" << n << " " << key;

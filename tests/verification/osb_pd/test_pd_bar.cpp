@@ -28,7 +28,8 @@ struct BarResult {
 
 /// Bar a × L × a (x, y, z), spacing dx, δ = factor·dx; u_y = 0 on the first layer, x and z held at the
 /// 4 centre particles of that layer; σ = 10 MPa on the last layer.
-BarResult bar(double a, double length, double dx, double factor, bool correction, bool partial = false, bool affine = false) {
+BarResult bar(double a, double length, double dx, double factor, bool correction, bool partial = false,
+              bool affine = false) {
   ParticleGrid g = grid_in_box({dx, std::nullopt}, Vec3(0, 0, 0), Vec3(a, length, a));
   PdOptions o;
   o.youngs_modulus = kE;
@@ -54,7 +55,8 @@ BarResult bar(double a, double length, double dx, double factor, bool correction
   SystemAssembler as(dofs);
   as.build_pattern();
   Eigen::VectorXd f(Eigen::Index(dofs.free_count()));
-  for (std::size_t e = 0; e < dofs.free_count(); ++e) f[Eigen::Index(e)] = f_all[Eigen::Index(dofs.global_of_equation(long(e)))];
+  for (std::size_t e = 0; e < dofs.free_count(); ++e)
+    f[Eigen::Index(e)] = f_all[Eigen::Index(dofs.global_of_equation(long(e)))];
   as.fill(f);
   Eigen::VectorXd x;
   make_cholmod_solver()->solve(as.matrix(), Storage::upper, f, x);
@@ -87,7 +89,8 @@ BarResult bar(double a, double length, double dx, double factor, bool correction
   const double w_cont = 0.5 * lam * eps.trace() * eps.trace() + mu * (eps.array() * eps.array()).sum();
   auto mean_ratio = [&](const std::vector<std::size_t>& ids) {
     double s = 0;
-    for (std::size_t p : ids) s += family_energy(body.model(), p, std::span<const double>(u.data(), std::size_t(u.size()))) / g.volumes[p];
+    for (std::size_t p : ids)
+      s += family_energy(body.model(), p, std::span<const double>(u.data(), std::size_t(u.size()))) / g.volumes[p];
     return s / double(ids.size()) / w_cont;
   };
   return {mean_ratio(core), mean_ratio(skin), kStress / eps(1, 1) / kE};
@@ -107,7 +110,8 @@ TEST(PdBar, BulkModulusAndSurfaceEffect) {
   std::printf("  bulk energy-density ratio E_eff/E, no correction:    %.4f | %.4f\n", pv.bulk_ratio, plain.bulk_ratio);
   std::printf("  bulk energy-density ratio E_eff/E, energy correction: %.4f | %.4f\n", pv_corr.bulk_ratio, corr.bulk_ratio);
   std::printf("  near-surface ratio (within delta of a face), none:   %.4f | %.4f\n", pv.surface_ratio, plain.surface_ratio);
-  std::printf("  near-surface ratio, energy correction:               %.4f | %.4f\n", pv_corr.surface_ratio, corr.surface_ratio);
+  std::printf("  near-surface ratio, energy correction:               %.4f | %.4f\n", pv_corr.surface_ratio,
+              corr.surface_ratio);
   std::printf("  apparent modulus sigma/eps_yy/E, none:               %.4f | %.4f\n", pv.apparent, plain.apparent);
   std::printf("  apparent modulus, energy correction:                 %.4f | %.4f\n", pv_corr.apparent, corr.apparent);
   // Bulk effective modulus within 2 % of E (issue 4), uncorrected model with partial volumes. The
@@ -123,8 +127,9 @@ TEST(PdBar, ApparentModulusConvergesAtFixedHorizonFactor) {
   for (double dx : {1.0, 0.75, 0.5}) {
     const BarResult r = bar(6, 24, dx, 2.0, false);
     const BarResult c = bar(6, 24, dx, 2.0, true);
-    std::printf("dx = %.2f: apparent modulus error %+.4f without, %+.4f with correction; near-surface energy ratio %.4f / %.4f\n",
-                dx, r.apparent - 1, c.apparent - 1, r.surface_ratio, c.surface_ratio);
+    std::printf(
+        "dx = %.2f: apparent modulus error %+.4f without, %+.4f with correction; near-surface energy ratio %.4f / %.4f\n",
+        dx, r.apparent - 1, c.apparent - 1, r.surface_ratio, c.surface_ratio);
     EXPECT_LT(std::abs(r.apparent - 1), prev);
     prev = std::abs(r.apparent - 1);
   }
@@ -139,11 +144,11 @@ TEST(PdBar, AffineCorrectionGivesTheContinuumModulus) {
   // that the clamped end layer and the loaded layer introduce — against 2–40 % for the uncorrected
   // model above.
   for (auto [factor, partial] : {std::pair{2.0, false}, std::pair{3.0, true}}) {
-      const BarResult r = bar(10, 30, 1.0, factor, false, partial, true);
-      std::printf("affine, delta = %.0fdx, partial volumes %d: bulk %.4f, near-surface %.4f, apparent modulus %.4f\n", factor,
-                  int(partial), r.bulk_ratio, r.surface_ratio, r.apparent);
-      EXPECT_NEAR(r.bulk_ratio, 1.0, 0.01);
-      EXPECT_NEAR(r.surface_ratio, 1.0, 0.01);
-      EXPECT_NEAR(r.apparent, 1.0, 0.01);
+    const BarResult r = bar(10, 30, 1.0, factor, false, partial, true);
+    std::printf("affine, delta = %.0fdx, partial volumes %d: bulk %.4f, near-surface %.4f, apparent modulus %.4f\n", factor,
+                int(partial), r.bulk_ratio, r.surface_ratio, r.apparent);
+    EXPECT_NEAR(r.bulk_ratio, 1.0, 0.01);
+    EXPECT_NEAR(r.surface_ratio, 1.0, 0.01);
+    EXPECT_NEAR(r.apparent, 1.0, 0.01);
   }
 }

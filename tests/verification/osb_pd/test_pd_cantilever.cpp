@@ -101,10 +101,10 @@ TEST(PdCantilever, AgainstCalculixAndConvergesUnderRefinement) {
   const PdResult f = run_block(0.5);
   const double ratio_tip = c.tip_uz / ccx_tip;
   const double ratio1 = c.slab_mean_uz / ccx_slab1, ratio05 = f.slab_mean_uz / ccx_slab05;
-  std::printf("CalculiX C3D20: tip u_z %.6e, slab mean at the dx = 1 / 0.5 particles %.6e / %.6e mm\n",
-              ccx_tip, ccx_slab1, ccx_slab05);
-  std::printf("PD dx = 1:   tip u_z %.6e (PD/ccx %.4f), slab mean %.6e (PD/ccx %.4f)\n", c.tip_uz,
-              ratio_tip, c.slab_mean_uz, ratio1);
+  std::printf("CalculiX C3D20: tip u_z %.6e, slab mean at the dx = 1 / 0.5 particles %.6e / %.6e mm\n", ccx_tip, ccx_slab1,
+              ccx_slab05);
+  std::printf("PD dx = 1:   tip u_z %.6e (PD/ccx %.4f), slab mean %.6e (PD/ccx %.4f)\n", c.tip_uz, ratio_tip, c.slab_mean_uz,
+              ratio1);
   std::printf("PD dx = 0.5: slab mean %.6e (PD/ccx %.4f)\n", f.slab_mean_uz, ratio05);
 
   // (1) Every known cause stiffens: the PD block deflects less than the continuum, in the same

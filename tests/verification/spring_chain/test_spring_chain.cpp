@@ -40,7 +40,7 @@ TEST(SpringChain, TipLoadMatchesClosedFormEverywhere) {
   Eigen::VectorXd u = r.body_displacement(c);
   for (std::size_t k = 0; k <= 8; ++k) {
     const double y = 2 + 10.0 * k / 8;
-    EXPECT_NEAR(u[3 * k + 1], 5 * (y - 2) / 250, 1e-13);  // F·(y − y0)/EA
+    EXPECT_NEAR(u[3 * k + 1], 5 * (y - 2) / 250, 1e-13);   // F·(y − y0)/EA
     EXPECT_NEAR(u[3 * k + 0], 1.5 * (y - 2) / 40, 1e-13);  // F·(y − y0)/GA
   }
   EXPECT_NEAR(r.results.probes.at("p").displacement[1], 5 * 7.5 / 250, 1e-13);
