@@ -39,7 +39,7 @@ test: build
 	if [ -n "$$left" ]; then echo "tests left files in their temporary folder: $$left"; [ $$rc -ne 0 ] || rc=1; fi; \
 	exit $$rc
 
-# Issue 8: the whole test suite under ASan + UBSan (build-asan; slow: ~3x the Release run), and the
+# The whole test suite under ASan + UBSan (build-asan; slow: ~3x the Release run), and the
 # scene parser under libFuzzer for FUZZ_SECONDS (build-fuzz, clang). docs/robustness.md has the details.
 FUZZ_SECONDS ?= 120
 asan:

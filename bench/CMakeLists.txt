@@ -4,7 +4,7 @@ target_link_libraries(bench_pd_block PRIVATE peribeam_osb_pd peribeam_geometry p
 add_executable(bench_cuf_beam bench_cuf_beam.cpp)
 target_link_libraries(bench_cuf_beam PRIVATE peribeam_plugins peribeam_core)
 target_compile_definitions(bench_cuf_beam PRIVATE PERIBEAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Microbenchmarks of the hot kernels (issue 7), built only when Google Benchmark is found.
+# Microbenchmarks of the hot kernels, built only when Google Benchmark is found.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(micro_kernels micro_kernels.cpp)

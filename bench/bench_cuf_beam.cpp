@@ -1,4 +1,4 @@
-// Benchmark (issue 3): shipped I-beam scenes from scene file to results.json, through the same
+// Benchmark: shipped I-beam scenes from scene file to results.json, through the same
 // Kernel the `peribeam` command uses. Prints the median of several runs per stage, the assembly
 // time per element and the DOFs. Usage: bench_cuf_beam [repeats] [scene...]
 #include <algorithm>

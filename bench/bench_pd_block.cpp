@@ -1,5 +1,5 @@
-// Benchmark (issue 4, Performance): the PD block of the seed-like I-beam — the whole section of
-// DESIGN §8 over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
+// Benchmark (performance): the PD block of the seed-like I-beam — the whole section of
+// docs/seed_ibeam.md over 201 layers (y = 400 … 600) at Δx = 1 mm, δ = 2 mm: 74169 particles, 222507 dofs.
 // Prints the neighbour search, pattern + fill (assembly), CHOLMOD and CG solve times and peak memory.
 // Usage: bench_pd_block [--no-direct] [--no-cg] [--ichol] [--bond-based] [--affine] [--layers N] [--horizon-factor F]
 //                       [--ordering auto|amd|metis|nesdis]

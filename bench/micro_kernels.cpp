@@ -1,4 +1,4 @@
-// Microbenchmarks (issue 7, item 2) of the hot kernels, with Google Benchmark: CUF section integrals
+// Microbenchmarks of the hot kernels, with Google Benchmark: CUF section integrals
 // (TE and LE), the element nucleus, the PD neighbour search and family stiffness, global assembly
 // (pattern + fill) and the CHOLMOD factor + solve of the seed-like L9 I-beam. Each benchmark runs
 // for a short fixed time so that the whole program takes well under a minute. The OpenMP kernels

@@ -22,7 +22,7 @@ struct RectangleSpec {
 };
 
 /// Doubly symmetric I-section centred at the origin; defaults are the seed-like I-beam of
-/// DESIGN.md §8 with its 5+5+4-cell mesh (L9: 87 nodes, 14 cells, area 369).
+/// docs/seed_ibeam.md with its 5+5+4-cell mesh (L9: 87 nodes, 14 cells, area 369).
 /// Parts: top_flange_left, top_flange_middle (over the web), top_flange_right, web (clear height
 /// between the flanges), bottom_flange_left/_middle/_right; groups top_flange, bottom_flange, flanges.
 struct ISectionSpec {

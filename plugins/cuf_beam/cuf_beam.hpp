@@ -1,6 +1,6 @@
 #pragma once
 /// Plugin "cuf_beam": refined 1D beams of the Carrera Unified Formulation along y, with Taylor (TE)
-/// or Lagrange (LE) cross-section expansions and B2/B3/B4 elements (DESIGN.md §5.1). The body is
+/// or Lagrange (LE) cross-section expansions and B2/B3/B4 elements (docs/cuf_beam.md). The body is
 /// CufBeam; its expansion is an Expansion (expansion.hpp); the loads are SurfaceTraction and
 /// LineLoad; register_plugin.cpp registers the scene types.
 #include <memory>

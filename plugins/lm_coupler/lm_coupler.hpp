@@ -1,6 +1,6 @@
 #pragma once
 /// Plugin "lm_coupler": ties a particle body (PD) to a finite-element body (CUF beam) with Lagrange
-/// multipliers (DESIGN.md §5.3). The interface zone is the set of particles that lie in the FE
+/// multipliers (docs/coupling.md). The interface zone is the set of particles that lie in the FE
 /// body's material; each gives three rows u_k^PD − Σ F_τ(x_k, z_k) N_i(y_k) u_τi = 0. It sees both
 /// bodies only through core interfaces (Body, ParticleSet).
 #include <vector>

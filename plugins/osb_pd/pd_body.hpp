@@ -1,6 +1,6 @@
 #pragma once
 /// The peridynamic body (types `osb_pd` and `bond_pd`): a particle grid, its families after
-/// pre-cracks, and the linearized stiffness of DESIGN.md §5.2, seen through Body and ParticleSet.
+/// pre-cracks, and the linearized stiffness of docs/pd.md, seen through Body and ParticleSet.
 #include <optional>
 #include <string>
 #include <unordered_map>

@@ -1,5 +1,5 @@
 #pragma once
-/// Kernels of linearized, static ordinary state-based peridynamics (DESIGN.md §5.2) as free functions
+/// Kernels of linearized, static ordinary state-based peridynamics (docs/pd.md) as free functions
 /// over arrays: neighbour search, pre-cracks, weighted volumes, surface-correction factors, the
 /// family stiffness and the internal force. No scene, registry or file in here. One .cpp per job:
 /// pd_families.cpp (families, pre-cracks, bond components), pd_corrections.cpp (surface

@@ -1,4 +1,4 @@
-// libFuzzer target for the scene parser (issue 8 item 3): parse_scene on arbitrary bytes must either
+// libFuzzer target for the scene parser: parse_scene on arbitrary bytes must either
 // return a Scene or throw InputError — any other exception, a crash or a sanitizer report is a bug.
 // A scene that parses must also survive its own round trip: resolved_yaml(scene) parses again to the
 // same resolved text (the promise `peribeam run` makes for scene.resolved.yaml).

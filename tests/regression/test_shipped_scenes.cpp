@@ -1,4 +1,4 @@
-// Requirement (issue 2): `peribeam run` on a shipped scene writes a results.json holding every
+// Requirement: `peribeam run` on a shipped scene writes a results.json holding every
 // documented field, with probe values equal to the stored ones (tests/regression/expected/).
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the scene parser with libFuzzer (issue 8): builds tests/fuzz/fuzz_scene with clang,
+# Fuzzes the scene parser with libFuzzer: builds tests/fuzz/fuzz_scene with clang,
 # -fsanitize=fuzzer,address,undefined in BUILD (default build-fuzz), then runs it for SECONDS
 # (default 120) from the seed corpus tests/fuzz/corpus. New inputs go to BUILD/corpus (not the repo);
 # a crash leaves BUILD/crash-* and a non-zero exit. Needs Debian's clang (clang 14: apt package clang).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The demo scene under valgrind memcheck (issue 8): no invalid access, no uninitialised value, no
+# The demo scene under valgrind memcheck: no invalid access, no uninitialised value, no
 # definite leak outside third-party code. Uses the Release binary of BUILD (default build).
 set -euo pipefail
 cd "$(dirname "$0")/../.."

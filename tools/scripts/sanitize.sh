@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ASan + UBSan build of the whole test suite (issue 8): configures BUILD (default build-asan) with
+# ASan + UBSan build of the whole test suite: configures BUILD (default build-asan) with
 # g++ and -fsanitize=address,undefined, builds everything but the benchmarks, and runs ctest.
 # Any sanitizer report fails the test that triggered it (UBSan does not recover). Extra arguments
 # go to ctest, e.g. `tools/scripts/sanitize.sh -L unit`.

@@ -1,4 +1,4 @@
-// Requirement (issue 2): the sparse assembly equals a dense assembly of the same element matrices,
+// Requirement: the sparse assembly equals a dense assembly of the same element matrices,
 // fixed dofs are eliminated (not penalized) and their prescribed values lifted into the rhs, and the
 // constrained solve by elimination and by saddle point agree.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Requirement (issue 2): the command line: help, version, plugins, describe, check, run; exit codes
+// Requirement: the command line: help, version, plugins, describe, check, run; exit codes
 // 0 ok, 1 numerical failure, 2 bad input; bad input leaves nothing behind in the output folder.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-// Requirement (issue 2): malformed scenes are rejected before any work with one message
+// Requirement: malformed scenes are rejected before any work with one message
 // "FILE:LINE:COL: message" naming the offending value; --set overrides are validated the same way;
-// the resolved scene (defaults filled in) parses back to the same scene. Issue 8: the same table
+// the resolved scene (defaults filled in) parses back to the same scene. The same table
 // holds the errors found while building (horizon below spacing, empty regions, open or
 // self-intersecting surfaces, missing files, probes and loads that hit nothing), run through
 // `peribeam run`: exit 2, one located line, and no output folder left behind.
@@ -200,7 +200,7 @@ std::vector<Malformed> table() {
        "--set bodies.chain.sprngs=3:1:1",
        "unknown key 'sprngs' in body 'chain' (spring_chain); did you mean 'springs'?"},
       {"syntax_error", edit(17, "    at: [0, 1000, 0"), {}, "s.yaml:18:", "YAML syntax error"},
-      // Issue 8: the rest of the bad-input list. Parse-time first, then build-time (at_build).
+      // The rest of the bad-input list. Parse-time first, then build-time (at_build).
       // yaml-cpp closes an unterminated quote at the end of the text: the value is then a string.
       {"unclosed_quote", edit(20, "  tip: \"[0, 1000, 0]"), {}, "s.yaml:20:8", "'probe tip' must be a list of numbers"},
       {"tab_indentation", edit(4, "\tyoungs_modulus: 210000"), {}, "s.yaml:", "YAML syntax error"},

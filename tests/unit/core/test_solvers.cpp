@@ -1,4 +1,4 @@
-// Requirement (issue 2): CHOLMOD, UMFPACK and CG solve SPD systems to their residual tolerance and
+// Requirement: CHOLMOD, UMFPACK and CG solve SPD systems to their residual tolerance and
 // report it; UMFPACK solves saddle-point systems; singular or indefinite matrices fail loudly.
 #include <gtest/gtest.h>
 

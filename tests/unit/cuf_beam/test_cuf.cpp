@@ -1,4 +1,4 @@
-// Requirements (issue 3): the separable nucleus is consistent — axial integrals integrate the
+// Requirements: the separable nucleus is consistent — axial integrals integrate the
 // Lagrange polynomials exactly, element matrices are symmetric and free of energy under rigid
 // motion, a uniform-strain field is in equilibrium (patch test); DOF counts follow the expansion
 // (TE-1 with 10 B4 = 279); variable sections drop what they remove. The Taylor and Lagrange

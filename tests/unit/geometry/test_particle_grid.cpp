@@ -1,4 +1,4 @@
-// Requirement (issue 4 §1): particle grids from a box, an extruded section (some of its parts, over a
+// Requirement: particle grids from a box, an extruded section (some of its parts, over a
 // y-range) and a closed triangle surface (STL ascii/binary, OFF), with explicit spacing and origin, one
 // boundary rule (closed: grid points on the boundary are kept), and checks of surface inputs (closed,
 // not self-intersecting, outward oriented) that name the failed check.
@@ -14,7 +14,7 @@ using namespace peribeam;
 
 namespace {
 
-/// The seed I-section (DESIGN §8) as L4 cells of 1 mm: bottom flange, web, top flange parts.
+/// The seed I-section (docs/seed_ibeam.md) as L4 cells of 1 mm: bottom flange, web, top flange parts.
 SectionMesh i_section() {
   SectionMesh m;
   m.order = 1;
@@ -97,7 +97,7 @@ TEST(ParticleGrid, BoxExplicitOriginKeepsBoundaryPoints) {
 }
 
 TEST(ParticleGrid, ExtrudedISectionHasSeedCounts) {
-  // DESIGN §8: 369 particles per 1 mm layer, 201 layers for y ∈ [399.5, 600.5]: 74169 particles.
+  // docs/seed_ibeam.md: 369 particles per 1 mm layer, 201 layers for y ∈ [399.5, 600.5]: 74169 particles.
   const SectionMesh m = i_section();
   auto one = grid_in_extruded_section({1.0, std::nullopt}, m, {}, 399.5, 400.5);
   EXPECT_EQ(one.size(), 369u);

@@ -158,7 +158,7 @@ TEST(Sections, NodesAreInTensorProductOrder) {
   }
 }
 
-// Requirement (DESIGN.md §8, the lead's DOF check): the seed-like I-section with L9 cells as 5 cells
+// Requirement (the seed's DOF count, docs/seed_ibeam.md): the seed-like I-section with L9 cells as 5 cells
 // per flange (2, 1, 2) and 4 web cells has exactly 87 nodes and 14 cells, the seven named parts and
 // the three groups, area 369 and, by hand (parallel axes), Ixx = 2(41·3³/12 + 41·3·22²) + 3·41³/12 =
 // 136478.75, Izz = 2·3·41³/12 + 41·3³/12 = 34552.75.
@@ -464,7 +464,7 @@ std::shared_ptr<MeshedSection> make_from_scene(const std::string& yaml, const st
   return nullptr;
 }
 
-// Requirement: the DESIGN.md §4 scene entry of the seed I-beam gives the 87-node L9 section through
+// Requirement: the README's scene entry of the seed I-beam gives the 87-node L9 section through
 // the section plugin, with its properties filled in.
 TEST(SectionPlugin, DesignSketchIBeam) {
   auto s = make_from_scene(R"(

@@ -1,4 +1,4 @@
-// Requirement (issue 6 files, DESIGN §5.2): the dilatation a PD body reports is θ = tr ε under a
+// Requirement (docs/pd.md): the dilatation a PD body reports is θ = tr ε under a
 // homogeneous strain for particles whose family is complete (m computed discretely makes it exact).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Requirement (issue 4 §4, §5): constraints on particle regions, body_force and distributed_force
+// Requirement: constraints on particle regions, body_force and distributed_force
 // loads, and guards that name what is wrong (body, region, particle ids or count) for: δ < Δx, an
 // empty region, particles with no bonds, a body with no or too few constraints, and a crack that
 // leaves a piece free.

@@ -1,7 +1,7 @@
-// Requirement (issue 4 §3 and Verification): the assembled OSB-PD stiffness is symmetric and equals
+// Requirement: the assembled OSB-PD stiffness is symmetric and equals
 // central finite differences of the internal force on small random grids (every influence function,
 // with and without partial volumes, cracks and the surface correction); the internal force is the
-// gradient of the energy of DESIGN §5.2 written out independently here; at ν = 1/4 the OSB and
+// gradient of the energy of docs/pd.md written out independently here; at ν = 1/4 the OSB and
 // bond-based matrices are equal; under an affine field, particles whose horizon and whose neighbours'
 // horizons lie inside the body carry zero net force.
 #include <gtest/gtest.h>
@@ -66,7 +66,7 @@ Eigen::VectorXd force(const PdBody& b, const Eigen::VectorXd& u) {
   return f;
 }
 
-/// The energy Σ_i V_i W_i of DESIGN §5.2 written directly from the formulas (no correction factors).
+/// The energy Σ_i V_i W_i of docs/pd.md written directly from the formulas (no correction factors).
 double design_energy(const PdBody& b, const Eigen::VectorXd& u, double kb, double mu) {
   const Families& f = b.families();
   const auto x = b.particle_positions();
@@ -152,7 +152,7 @@ TEST(PdStiffness, EqualsFiniteDifferencesOfInternalForce) {
           // Six rigid modes exactly (the grid is one piece): eigenvalue 7 is well above zero.
           EXPECT_GT(es.eigenvalues()[6], 1e-8 * es.eigenvalues()[n - 1]);
           if (!corr) {
-            // The force is the gradient of the DESIGN §5.2 energy (central differences, h = 1e-4 on
+            // The force is the gradient of the OSB energy (docs/pd.md) (central differences, h = 1e-4 on
             // a random u of size 1e-2; the energy is quadratic, so the error is round-off: 1e-6 relative).
             std::mt19937 gen(seed);
             std::uniform_real_distribution<double> d(-1e-2, 1e-2);

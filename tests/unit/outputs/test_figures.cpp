@@ -1,4 +1,4 @@
-// Requirement (issue 6): result files for ParaView carry the run's values, and every figure kind
+// Requirement: result files for ParaView carry the run's values, and every figure kind
 // renders a PNG of the requested size that shows content, without a display.
 #include <gtest/gtest.h>
 

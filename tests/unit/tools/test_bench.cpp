@@ -1,4 +1,4 @@
-// Requirement (issue 7, item 1): `peribeam bench` runs a ladder of models of one scene and reports,
+// Requirement: `peribeam bench` runs a ladder of models of one scene and reports,
 // per model, DOFs, stage times, peak memory, probe values and their relative error against the
 // reference (command line, ladder file, or the most refined model), marks the Pareto front, and
 // writes ladder.md/.csv/.json and a time-against-error PNG. Bad ladder files fail with file:line.

@@ -1,4 +1,4 @@
-// Requirements (issue 3, verification): CUF beams against closed forms.
+// Requirements (verification): CUF beams against closed forms.
 //  - slender square cantilever (L/h = 100) under a tip shear: TE-2, TE-3 and LE (L9) tip deflection
 //    within 0.5 % of Timoshenko; TE-1 with the Poisson correction within 0.5 % of Euler–Bernoulli
 //    plus shear; TE-1 without it locks (stiffer by more than 10 %).

@@ -1,4 +1,4 @@
-// Requirements (issue 3, verification on the seed-like I-beam of DESIGN.md §8):
+// Requirements (verification on the seed-like I-beam, docs/seed_ibeam.md):
 //  - DOF counts: TE-1 279, L9 with the 5+5+4-cell section 8091 (10 B4 elements).
 //  - Convergence: probe B converges monotonically as the LE section mesh is refined (nested
 //    meshes: the displacement-based model only gets softer), and as the TE order rises

@@ -1,4 +1,4 @@
-// Requirement (issue 3): the seed-like I-beam against an independent converged 3D solid model
+// Requirement: the seed-like I-beam against an independent converged 3D solid model
 // (CalculiX C3D20, tests/verification/reference/ibeam_ccx: script, numbers, README). A refined LE
 // section (L9, flanges [4,2,4] × 2 through the thickness, web 8) is within 2 % at A and at B. The
 // 5+5+4 L9 model and TE-1…TE-4 are reported (printed) with their errors, and what explains them is

@@ -1,4 +1,4 @@
-// Requirement (issue 8, item 1): numerical stability on hard cases. Every case states its expected
+// Requirement: numerical stability on hard cases. Every case states its expected
 // behaviour next to it and checks it; each prints one line "[hard] case: value, reference, error,
 // backward error, rcond" so the numbers stay visible (collected in docs/hard_cases.md).
 // References are closed forms (Euler–Bernoulli / Timoshenko, thin-tube torsion, affine fields that

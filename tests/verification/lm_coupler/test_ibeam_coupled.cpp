@@ -1,4 +1,4 @@
-// Requirement (issue 5, verification): on the I-beam, coupled and FE-only probe values agree within
+// Requirement (verification): on the I-beam, coupled and FE-only probe values agree within
 // 3 %, and both solution paths give the same numbers. The shipped coupled scenes (a 201-layer block,
 // 222507 PD DOFs) take about a minute and 5–8 GB each, and their saddle-point system does not fit
 // this machine, so ctest runs the same scenes with the block shortened to 400 ≤ y ≤ 420 (21 layers,

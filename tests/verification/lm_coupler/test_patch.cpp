@@ -1,4 +1,4 @@
-// Requirements (issue 5, verification): a straight prismatic bar modelled FE–PD–FE (the PD block
+// Requirements (verification): a straight prismatic bar modelled FE–PD–FE (the PD block
 // replaces the whole section over 40 ≤ y ≤ 60 and is tied through its end layers): both solution
 // paths (elimination + CHOLMOD, saddle point + UMFPACK) agree to 1e-8 in u and λ, the interface
 // forces on each side of the block equal the load that passes through it (to 1e-6), the interface

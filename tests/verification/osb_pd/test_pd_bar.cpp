@@ -1,4 +1,4 @@
-// Requirement (issue 4, Verification): a PD bar in uniaxial tension has a bulk effective modulus
+// Requirement (verification): a PD bar in uniaxial tension has a bulk effective modulus
 // within 2 % of E; the error near the free surfaces is reported with and without the surface
 // correction, and the bar's apparent modulus converges to E as Δx → 0 at fixed δ/Δx.
 // The reference is the closed form of linear elasticity: in the bulk the energy density of the
@@ -114,7 +114,7 @@ TEST(PdBar, BulkModulusAndSurfaceEffect) {
               corr.surface_ratio);
   std::printf("  apparent modulus sigma/eps_yy/E, none:               %.4f | %.4f\n", pv.apparent, plain.apparent);
   std::printf("  apparent modulus, energy correction:                 %.4f | %.4f\n", pv_corr.apparent, corr.apparent);
-  // Bulk effective modulus within 2 % of E (issue 4), uncorrected model with partial volumes. The
+  // Bulk effective modulus within 2 % of E, uncorrected model with partial volumes. The
   // corrected model is only reported: its bond factors average the two ends' factors, so particles
   // closer than 2δ to a face (all of this 10 mm section at δ = 3 mm) are changed too.
   EXPECT_NEAR(pv.bulk_ratio, 1.0, 0.02);

@@ -1,4 +1,4 @@
-// Requirement (issue 4, Verification): a PD cantilever block against a converged 3D solid model
+// Requirement (verification): a PD cantilever block against a converged 3D solid model
 // computed independently (CalculiX C3D20, tests/verification/reference/pd_cantilever/); document
 // the remaining difference and its cause.
 //

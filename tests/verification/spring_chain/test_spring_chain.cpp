@@ -1,4 +1,4 @@
-// Requirement (issue 2): the pipeline end to end against closed forms, before the physics plugins:
+// Requirement: the pipeline end to end against closed forms, before the physics plugins:
 // a chain of springs u(y) = F·y/EA; prescribed displacements; two chains tied by multi-point
 // constraints solved by elimination (CHOLMOD) and as a saddle point (UMFPACK), which agree.
 #include <gtest/gtest.h>
