@@ -81,7 +81,7 @@ BlockLayout i_section_blocks(const ISectionSpec& s) {
   require_divisions(s.web_divisions, "mesh.divisions.web");
   const double b = s.flange_width / 2, w = s.web_thickness / 2, h = s.height / 2, t = s.flange_thickness;
   const auto& f = s.flange_divisions;
-  // Parts in the order of the brief: top flange (left, middle, right), web, bottom flange.
+  // Parts top flange (left, middle, right), web, bottom flange: the order docs/sections.md lists.
   return grid_layout({-b, -w, w, b}, {f[0], f[1], f[2]}, {-h, -h + t, h - t, h},
                      {s.flange_thickness_divisions, s.web_divisions, s.flange_thickness_divisions},
                      {{4, 5, 6}, {-1, 3, -1}, {0, 1, 2}},
