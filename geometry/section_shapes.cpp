@@ -49,6 +49,24 @@ void require_circumferential(int n) {
                             "circumferential divisions must be a positive multiple of 4, got " + std::to_string(n));
 }
 
+/// The sizes every flanged profile shares: all positive, a web thinner than the flanges are wide,
+/// and `flanges` flange thicknesses that leave room for a web in the height.
+void check_profile(double flange_width, double flange_thickness, double web_thickness, double height, int flanges) {
+  require_positive(flange_width, "flange_width", "the flange width");
+  require_positive(flange_thickness, "flange_thickness", "the flange thickness");
+  require_positive(web_thickness, "web_thickness", "the web thickness");
+  require_positive(height, "height", "the height");
+  const bool two = flanges == 2;
+  if (web_thickness >= flange_width)
+    throw SectionInputError("web_thickness", "the web (" + number_text(web_thickness) + " thick) must be thinner than " +
+                                                 (two ? "the flanges are" : "the flange is") + " wide (" +
+                                                 number_text(flange_width) + ")");
+  if (flanges * flange_thickness >= height)
+    throw SectionInputError("flange_thickness", std::string(two ? "two flanges " : "a flange ") +
+                                                    number_text(flange_thickness) + " thick " + (two ? "leave" : "leaves") +
+                                                    " no web in a height of " + number_text(height));
+}
+
 }  // namespace
 
 int divisions_for(double length, double element_size) {
@@ -65,17 +83,7 @@ BlockLayout rectangle_blocks(const RectangleSpec& s) {
 }
 
 BlockLayout i_section_blocks(const ISectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
-                                                 " thick) must be thinner than the flanges are wide (" +
-                                                 number_text(s.flange_width) + ")");
-  if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) +
-                                                    " thick leave no web in a height of " + number_text(s.height));
+  check_profile(s.flange_width, s.flange_thickness, s.web_thickness, s.height, 2);
   for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
   require_divisions(s.web_divisions, "mesh.divisions.web");
@@ -91,17 +99,7 @@ BlockLayout i_section_blocks(const ISectionSpec& s) {
 }
 
 BlockLayout t_section_blocks(const TSectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
-                                                 " thick) must be thinner than the flange is wide (" +
-                                                 number_text(s.flange_width) + ")");
-  if (s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "a flange " + number_text(s.flange_thickness) +
-                                                    " thick leaves no web in a height of " + number_text(s.height));
+  check_profile(s.flange_width, s.flange_thickness, s.web_thickness, s.height, 1);
   for (int n : s.flange_divisions) require_divisions(n, "mesh.divisions.flange");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
   require_divisions(s.web_divisions, "mesh.divisions.web");
@@ -113,17 +111,7 @@ BlockLayout t_section_blocks(const TSectionSpec& s) {
 }
 
 BlockLayout c_section_blocks(const CSectionSpec& s) {
-  require_positive(s.flange_width, "flange_width", "the flange width");
-  require_positive(s.flange_thickness, "flange_thickness", "the flange thickness");
-  require_positive(s.web_thickness, "web_thickness", "the web thickness");
-  require_positive(s.height, "height", "the height");
-  if (s.web_thickness >= s.flange_width)
-    throw SectionInputError("web_thickness", "the web (" + number_text(s.web_thickness) +
-                                                 " thick) must be thinner than the flanges are wide (" +
-                                                 number_text(s.flange_width) + ")");
-  if (2 * s.flange_thickness >= s.height)
-    throw SectionInputError("flange_thickness", "two flanges " + number_text(s.flange_thickness) +
-                                                    " thick leave no web in a height of " + number_text(s.height));
+  check_profile(s.flange_width, s.flange_thickness, s.web_thickness, s.height, 2);
   require_divisions(s.flange_divisions, "mesh.divisions.flange");
   require_divisions(s.web_thickness_divisions, "mesh.divisions.web_thickness");
   require_divisions(s.flange_thickness_divisions, "mesh.divisions.flange_thickness");
