@@ -72,7 +72,8 @@ def run_case(exe, scene, overrides):
         env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
         p = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT)
         if p.returncode != 0:
-            return {"error": f"exit {p.returncode}: {p.stderr.strip()}"}
+            # Messages name the scene by its path; keep the baseline independent of where the tree sits.
+            return {"error": f"exit {p.returncode}: {p.stderr.strip().replace(str(ROOT), '<root>')}"}
         return facts(json.loads((tmp / "out" / "results.json").read_text()))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
