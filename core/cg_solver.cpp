@@ -38,9 +38,16 @@ struct FactorPreconditioner {
 class CgSolver : public LinearSolver {
  public:
   CgSolver(std::string preconditioner, double rel_tol, long max_iter)
-      : preconditioner_(std::move(preconditioner)), rel_tol_(rel_tol), max_iter_(max_iter) {
-    // The residual check must accept what the iteration was asked to reach.
-    set_tolerance(10 * rel_tol_);
+      : preconditioner_(std::move(preconditioner)), max_iter_(max_iter) {
+    set_tolerance(rel_tol);
+  }
+  /// Eigen's CG stops on its recursively updated residual, which drifts from b − A x on
+  /// ill-conditioned systems; the check accepts a true residual up to 10× the target.
+  double accepted_error() const override { return 10 * tolerance(); }
+  SolverSettings settings() const override {
+    return {{"preconditioner", preconditioner_},
+            {"tolerance", tolerance()},
+            {"max_iterations", static_cast<double>(used_max_iterations_)}};
   }
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cg"; }
@@ -50,8 +57,9 @@ class CgSolver : public LinearSolver {
 
   template <class Cg>
   void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {
-    cg.setTolerance(rel_tol_);
+    cg.setTolerance(tolerance());
     const long max_iterations = max_iter_ > 0 ? max_iter_ : 10 * static_cast<long>(a.rows());
+    used_max_iterations_ = max_iterations;
     cg.setMaxIterations(max_iterations);
     auto t0 = Clock::now();
     cg.compute(a);
@@ -69,7 +77,7 @@ class CgSolver : public LinearSolver {
     // models) that drifts from b − A x. Restart from the true residual while it is above what
     // check_accuracy accepts and the restart still gains, within the one iteration budget.
     double res = relative_residual(a, Storage::upper, x, b);
-    for (int restart = 0; restart < 3 && converged && res > tolerance() && st.iterations < max_iterations &&
+    for (int restart = 0; restart < 3 && converged && res > accepted_error() && st.iterations < max_iterations &&
                           backward_error(a, Storage::upper, x, b) > kRoundoffBackwardError;
          ++restart) {
       cg.setMaxIterations(max_iterations - st.iterations);
@@ -82,7 +90,7 @@ class CgSolver : public LinearSolver {
     }
     st.solve_seconds = seconds_since(t1);
     if (!converged || !x.allFinite())
-      throw NumericalError("cg: no convergence to " + sci(rel_tol_) + " in " + std::to_string(st.iterations) +
+      throw NumericalError("cg: no convergence to " + sci(tolerance()) + " in " + std::to_string(st.iterations) +
                            " iterations (estimated error " + sci(estimated_error) +
                            "); the matrix may be singular (missing constraint?) or badly conditioned");
   }
@@ -132,6 +140,7 @@ class CgSolver : public LinearSolver {
       st.factor_nnz = pst.factor_nnz;
       st.factor_mib = pst.factor_mib;
       st.rcond = pst.rcond;
+      st.ordering = pst.ordering;
     } else if (preconditioner_ == "ichol") {
       Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper,
                                Eigen::IncompleteCholesky<double, Eigen::Upper, Eigen::AMDOrdering<SparseIndex>>>
@@ -150,8 +159,8 @@ class CgSolver : public LinearSolver {
 
  private:
   std::string preconditioner_;
-  double rel_tol_;
   long max_iter_;
+  long used_max_iterations_ = 0;  ///< the limit of the last solve (max_iter_, or 10 × unknowns)
   SparseMatrix auxiliary_;
 };
 

@@ -13,6 +13,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// The scene's name of a CHOLMOD ordering method.
+const char* ordering_name(int method) {
+  switch (method) {
+    case CHOLMOD_NATURAL: return "natural";
+    case CHOLMOD_GIVEN: return "given";
+    case CHOLMOD_AMD: return "amd";
+    case CHOLMOD_METIS: return "metis";
+    case CHOLMOD_NESDIS: return "nesdis";
+    case CHOLMOD_COLAMD: return "colamd";
+    default: return "postordered";
+  }
+}
+
 /// Views an Eigen column-compressed matrix as a cholmod_sparse (no copy).
 cholmod_sparse view(const SparseMatrix& a, int stype) {
   cholmod_sparse m{};
@@ -61,6 +74,7 @@ struct CholmodFactor::Impl {
     if (!l_ || c_.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
     st.analyze_seconds = seconds_since(t0);
     st.factor_flops = c_.fl;
+    st.ordering = ordering_name(c_.method[c_.selected].ordering);
     cholmod_l_factorize(&m, l_, &c_);
     st.factor_seconds = seconds_since(t0);
     if (c_.status == CHOLMOD_NOT_POSDEF) {

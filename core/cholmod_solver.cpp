@@ -18,6 +18,7 @@ class CholmodSolver : public LinearSolver {
   explicit CholmodSolver(std::string ordering) : ordering_(std::move(ordering)) {}
   bool handles_indefinite() const override { return false; }
   std::string kind() const override { return "cholmod"; }
+  SolverSettings settings() const override { return {{"ordering", ordering_}, {"tolerance", tolerance()}}; }
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats st = start_stats(*this, a_in);

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/registry.hpp"
+#include "core/solver_settings.hpp"
 #include "core/types.hpp"
 
 namespace peribeam {
@@ -24,6 +25,7 @@ struct SolveStats {
   double factor_mib = 0;       ///< memory of the factor(s) in MiB (CG: preconditioner)
   long iterations = 0;         ///< CG iterations; 0 for direct solvers
   double rcond = 0;            ///< reciprocal condition estimate from the factor (CHOLMOD, UMFPACK); 0 for CG
+  std::string ordering;        ///< fill-reducing ordering CHOLMOD used ("amd", "metis", ...); empty otherwise
 };
 
 /// How a symmetric matrix is handed to solve(): its upper triangle, or the whole matrix.
@@ -50,11 +52,16 @@ class LinearSolver : public SceneObject {
   virtual bool handles_indefinite() const = 0;
   /// How this solver wants couplings enforced (a solver's scene parameters may choose).
   virtual ConstraintMethod constraint_method() const { return ConstraintMethod::eliminate; }
-  /// Largest accepted backward error (direct solvers) or relative residual (CG).
+  /// The scene's tolerance: the backward error a direct solver must reach, the relative residual at
+  /// which CG stops.
   double tolerance() const { return tolerance_; }
-  /// "backward_error" or "relative_residual": what tolerance() bounds.
+  /// The bound the accuracy check applies (check_accuracy): tolerance() unless a solver allows slack.
+  virtual double accepted_error() const { return tolerance_; }
+  /// "backward_error" or "relative_residual": what tolerance() and accepted_error() bound.
   virtual const char* tolerance_kind() const { return "backward_error"; }
   void set_tolerance(double t) { tolerance_ = t; }
+  /// The solver's scene parameters as the last solve used them (results.json's solver.settings).
+  virtual SolverSettings settings() const { return {{"tolerance", tolerance_}}; }
   /// True when solve() preconditions with an auxiliary matrix P ≈ A that the caller assembles
   /// (AssembledOperator::preconditioner) and hands over with set_auxiliary before each solve.
   virtual bool wants_auxiliary() const { return false; }

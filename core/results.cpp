@@ -48,6 +48,12 @@ BodyResult body_of(const json& j) {
   return b;
 }
 
+json settings_json(const SolverSettings& settings) {
+  json j = json::object();
+  for (const auto& [k, v] : settings) std::visit([&, key = k](const auto& x) { j[key] = x; }, v);
+  return j;
+}
+
 json solver_json(const SolverResult& s) {
   return {{"name", s.name},
           {"constraint_method", s.constraint_method},
@@ -56,7 +62,10 @@ json solver_json(const SolverResult& s) {
           {"residual", s.residual},
           {"backward_error", s.backward_error},
           {"tolerance", s.tolerance},
+          {"accepted_error", s.accepted_error},
           {"tolerance_kind", s.tolerance_kind},
+          {"ordering", s.ordering},
+          {"settings", settings_json(s.settings)},
           {"factor_nnz", s.factor_nnz},
           {"factor_mib", s.factor_mib},
           {"factor_seconds", s.factor_seconds},
@@ -77,7 +86,14 @@ SolverResult solver_of(const json& j) {
   read(j, "residual", s.residual);
   read(j, "backward_error", s.backward_error);
   read(j, "tolerance", s.tolerance);
+  read(j, "accepted_error", s.accepted_error);
   read(j, "tolerance_kind", s.tolerance_kind);
+  read(j, "ordering", s.ordering);
+  if (j.contains("settings"))
+    for (const auto& [k, v] : j["settings"].items()) {
+      if (v.is_number()) s.settings[k] = v.get<double>();
+      else if (v.is_string()) s.settings[k] = v.get<std::string>();
+    }
   read(j, "factor_nnz", s.factor_nnz);
   read(j, "factor_mib", s.factor_mib);
   read(j, "factor_seconds", s.factor_seconds);
@@ -246,6 +262,8 @@ void from_json(const json& j, Results& r) {
     read(*d, "per_body", r.dofs.per_body);
   }
   if (j.contains("solver")) r.solver = solver_of(j["solver"]);
+  // Before layout 3, `tolerance` was the bound the check accepted (CG: 10× the scene's tolerance).
+  if (r.schema_version < 3) r.solver.accepted_error = r.solver.tolerance;
   if (auto a = j.find("assembly"); a != j.end()) {
     read(*a, "elements", r.assembly.elements);
     read(*a, "matrix_nnz", r.assembly.matrix_nnz);

@@ -11,10 +11,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/solver_settings.hpp"
+
 namespace peribeam {
 
 /// Version of the results.json layout; raised when a field changes meaning or goes away.
-inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr int kResultsSchemaVersion = 3;
 
 /// Per body: counts and what the body's plugin reports (Body::describe).
 struct BodyResult {
@@ -36,7 +38,9 @@ struct DofCounts {
 struct SolverResult {
   std::string name, constraint_method, tolerance_kind;
   std::size_t unknowns = 0, matrix_nnz = 0;
-  double residual = 0, backward_error = 0, tolerance = 0;
+  double residual = 0, backward_error = 0, tolerance = 0, accepted_error = 0;
+  std::string ordering;     ///< fill-reducing ordering of the factor (CHOLMOD, bond_factor); empty otherwise
+  SolverSettings settings;  ///< the solver's scene parameters as it used them
   double factor_nnz = 0, factor_mib = 0, factor_seconds = 0, analyze_seconds = 0, factor_flops = 0;
   double solve_seconds = 0, rcond = 0, constraint_violation = 0;
   long iterations = 0;

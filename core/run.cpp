@@ -217,14 +217,18 @@ void Run::solve() {
   if (dofs.free_count() == 0) throw InputError("every dof is fixed: nothing to solve");
   result_.solution =
       solve_constrained(dofs, system_.stiffness, system_.rhs, mpcs_, *solver_, method_, std::move(system_.preconditioner));
-  record_solve(result_.solution.stats, result_.solution.method, solver_->tolerance(), solver_->tolerance_kind());
+  record_solve(result_.solution.stats, result_.solution.method, solver_->tolerance(), solver_->accepted_error(),
+               solver_->tolerance_kind(), solver_->settings());
 }
 
-void Run::record_solve(const SolveStats& stats, ConstraintMethod method, double tolerance, std::string tolerance_kind) {
+void Run::record_solve(const SolveStats& stats, ConstraintMethod method, double tolerance, double accepted_error,
+                       std::string tolerance_kind, SolverSettings settings) {
   stats_ = stats;
   method_ = method;
   tolerance_ = tolerance;
+  accepted_error_ = accepted_error;
   tolerance_kind_ = std::move(tolerance_kind);
+  settings_ = std::move(settings);
 }
 
 void Run::post() {
@@ -263,7 +267,10 @@ void Run::post() {
   sr.residual = stats_.residual;
   sr.backward_error = stats_.backward_error;
   sr.tolerance = tolerance_;
+  sr.accepted_error = accepted_error_;
   sr.tolerance_kind = tolerance_kind_;
+  sr.settings = settings_;
+  sr.ordering = stats_.ordering;
   sr.factor_nnz = stats_.factor_nnz;
   sr.factor_mib = stats_.factor_mib;
   sr.factor_seconds = stats_.factor_seconds;

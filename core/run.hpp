@@ -69,8 +69,10 @@ class Run {
 
   /// A timer for a stage of the analysis' own, or for more work in one of the stages above.
   StageTimer stage(const std::string& name) { return StageTimer(times_, name, options_.verbosity, progress_); }
-  /// Records the statistics of the system an analysis solved itself (results.json's `solver`).
-  void record_solve(const SolveStats& stats, ConstraintMethod method, double tolerance, std::string tolerance_kind);
+  /// Records the statistics of the system an analysis solved itself (results.json's `solver`): the
+  /// tolerance it was given, the bound its check accepted, what they bound, and the settings used.
+  void record_solve(const SolveStats& stats, ConstraintMethod method, double tolerance, double accepted_error,
+                    std::string tolerance_kind, SolverSettings settings);
   /// Prints "warning: ..." (unless quiet) and lists it in results.json.
   void warn(const std::string& message);
 
@@ -114,8 +116,9 @@ class Run {
   AssemblyResult assembly_;
   SolveStats stats_;
   ConstraintMethod method_ = ConstraintMethod::eliminate;
-  double tolerance_ = 0;
+  double tolerance_ = 0, accepted_error_ = 0;
   std::string tolerance_kind_;
+  SolverSettings settings_;
 };
 
 }  // namespace peribeam

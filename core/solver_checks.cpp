@@ -21,9 +21,9 @@ void check_accuracy(const LinearSolver& s, const SparseMatrix& a, Storage storag
   // (coupled slender beams: 1e-10 … 1e-9); at round-off backward error the solution is exact for a
   // matrix within ε of A, so a residual tolerance below that floor is not held against it.
   if (by_residual && st.backward_error <= kRoundoffBackwardError) return;
-  if (!(value <= s.tolerance()))
+  if (!(value <= s.accepted_error()))
     throw NumericalError(st.solver + ": " + (by_residual ? "relative residual " : "backward error ") + sci(value) +
-                         " exceeds the tolerance " + sci(s.tolerance()) + " (relative residual " + sci(st.residual) +
+                         " exceeds the accepted " + sci(s.accepted_error()) + " (relative residual " + sci(st.residual) +
                          "; singular or extremely ill-conditioned system)");
 }
 

@@ -19,6 +19,7 @@ class UmfpackSolver : public LinearSolver {
   bool handles_indefinite() const override { return true; }
   ConstraintMethod constraint_method() const override { return method_; }
   std::string kind() const override { return "umfpack"; }
+  SolverSettings settings() const override { return {{"constraints", to_string(method_)}, {"tolerance", tolerance()}}; }
 
   SolveStats solve(const SparseMatrix& a_in, Storage storage, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     SolveStats st = start_stats(*this, a_in);

@@ -193,7 +193,7 @@ class Modal : public Analysis {
                            " (not converged; tighten tolerance or raise subspace)");
     st.residual = worst_residual;
     st.backward_error = worst_backward;
-    run.record_solve(st, ConstraintMethod::eliminate, o_.tolerance, "lanczos_convergence");
+    run.record_solve(st, ConstraintMethod::eliminate, o_.tolerance, o_.tolerance, "lanczos_convergence", {});
   }
 
   /// Participation and effective mass per direction, shapes scaled to a largest displacement of 1,
