@@ -12,7 +12,6 @@ using namespace peribeam;
 
 namespace {
 
-
 /// Runs the spring chain with `solver`; returns results.json's solver section and the resolved scene's solver map.
 std::pair<nlohmann::json, YAML::Node> run_chain(const std::string& solver) {
   auto dir = test::temp_dir("solver_settings");
@@ -62,10 +61,8 @@ TEST(SolverSettings, EveryReportedSettingEqualsTheResolvedScene) {
     if (s["name"] == "cholmod") {
       const std::string asked = settings["ordering"].get<std::string>();
       const std::string used = s["ordering"].get<std::string>();
-      if (asked == "auto")
-        EXPECT_TRUE(used == "amd" || used == "metis" || used == "nesdis") << used;
-      else
-        EXPECT_EQ(used, asked);
+      if (asked == "auto") EXPECT_TRUE(used == "amd" || used == "metis" || used == "nesdis") << used;
+      else EXPECT_EQ(used, asked);
     }
   }
 }
