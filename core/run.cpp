@@ -5,6 +5,7 @@
 
 #include "core/assembly.hpp"
 #include "core/files.hpp"
+#include "core/interrupt.hpp"
 #include "core/particle_set.hpp"
 #include "core/version.hpp"
 
@@ -48,13 +49,16 @@ Run::Run(const Registry& registry, std::shared_ptr<const Scene> scene, RunOption
   result_.scene = std::move(scene);
   created_dir_ = !std::filesystem::exists(options_.out_dir);
   prepare_output_dir(options_.out_dir);
+  if (created_dir_) set_interrupt_cleanup(options_.out_dir);
 }
 
 Run::~Run() {
-  // A folder this run created stays only when something was written into it.
+  set_interrupt_cleanup({});
+  // A folder this run created stays only when the run completed: a run that failed in the output
+  // stage leaves no half-written figures or .vtu behind.
   if (created_dir_ && !wrote_) {
     std::error_code ec;
-    if (std::filesystem::is_empty(options_.out_dir, ec)) std::filesystem::remove(options_.out_dir, ec);
+    std::filesystem::remove_all(options_.out_dir, ec);
   }
 }
 
@@ -326,6 +330,7 @@ void Run::write() {
   r.status = "ok";
   write_file_atomic(options_.out_dir / "results.json", nlohmann::json(r).dump(2) + "\n");
   wrote_ = true;
+  set_interrupt_cleanup({});  // the results are complete
 }
 
 }  // namespace peribeam

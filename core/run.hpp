@@ -39,8 +39,8 @@ struct AssembledSystem {
 
 class Run {
  public:
-  /// Prepares the output folder (created when missing; removed again if the run fails before
-  /// writing into it).
+  /// Prepares the output folder (created when missing; removed again, with what the run wrote into
+  /// it, unless the run completes — also when SIGINT or SIGTERM stops it, see core/interrupt.hpp).
   Run(const Registry& registry, std::shared_ptr<const Scene> scene, RunOptions options);
   ~Run();
   Run(const Run&) = delete;

@@ -1,5 +1,7 @@
 #include "core/stage_timer.hpp"
 
+#include "core/interrupt.hpp"
+
 #include <cstdio>
 
 namespace peribeam {
@@ -25,6 +27,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 StageTimer::StageTimer(StageTimes& times, std::string name, int verbosity, bool progress)
     : times_(times), name_(std::move(name)), progress_(progress), start_(std::chrono::steady_clock::now()) {
+  set_interrupt_stage(name_);
   if (verbosity >= 2) std::fprintf(stderr, "stage %s\n", name_.c_str());
 }
 

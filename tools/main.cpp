@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/kernel.hpp"
 #include "core/object_factory.hpp"
 #include "core/particle_set.hpp"
@@ -179,6 +180,7 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
           scene->outputs.size(), scene->analysis.type.c_str(), scene->solver.type.c_str());
     return 0;
   }
+  peribeam::install_interrupt_handler();
   peribeam::RunOptions opts;
   opts.out_dir = a.out_dir.empty() ? std::filesystem::path("results") / file.stem() : std::filesystem::path(a.out_dir);
   opts.verbosity = a.verbosity;
