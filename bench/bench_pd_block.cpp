@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
         t_aux = now() - t;
         std::printf("cg/%s: preconditioner operator assembled in %.3f s (upper-triangle nonzeros %ld)\n", pc, t_aux,
                     long(pa.matrix().nonZeros()));
-        s->set_auxiliary(pa.take_matrix());
+        SparseMatrix pm;
+        pa.take_matrix(pm);
+        s->set_auxiliary(std::move(pm));
       }
       Eigen::VectorXd x;
       try {

@@ -27,8 +27,12 @@ class SystemAssembler {
   void fill(bool show_progress = false);
   /// The assembled matrix: upper triangle, free_count() × free_count().
   const SparseMatrix& matrix() const { return k_; }
-  /// Moves the matrix out.
-  SparseMatrix take_matrix() { return std::move(k_); }
+  /// Hands the matrix over into `out` (a swap: Eigen 3.4's SparseMatrix has no move operations, so
+  /// std::move would copy it), leaving the assembler empty.
+  void take_matrix(SparseMatrix& out) {
+    out = SparseMatrix();
+    out.swap(k_);
+  }
   /// Number of elements over all bodies.
   std::size_t element_count() const { return elem_body_.size(); }
 

@@ -53,7 +53,10 @@ class CgSolver : public LinearSolver {
   std::string kind() const override { return "cg"; }
   const char* tolerance_kind() const override { return "relative_residual"; }
   bool wants_auxiliary() const override { return preconditioner_ == "bond_factor"; }
-  void set_auxiliary(SparseMatrix p) override { auxiliary_ = std::move(p); }
+  void set_auxiliary(SparseMatrix&& p) override {
+    auxiliary_ = SparseMatrix();
+    auxiliary_.swap(p);  // SparseMatrix has no move assignment in Eigen 3.4
+  }
 
   template <class Cg>
   void run(Cg& cg, const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, SolveStats& st) {

@@ -25,7 +25,7 @@ using Triplet = Eigen::Triplet<double, SparseIndex>;
 
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
                                       const std::vector<MultiPointConstraint>& mpcs, LinearSolver& solver,
-                                      ConstraintMethod method, SparseMatrix p) {
+                                      ConstraintMethod method, SparseMatrix&& p) {
   const std::size_t n = dofs.free_count();
   ConstrainedSolution out;
   out.method = method;
@@ -49,16 +49,16 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     const Elimination elim(n, rows);
     std::vector<std::size_t> red_to_global;
     for (long e : elim.retained_equations()) red_to_global.push_back(dofs.global_of_equation(e));
-    const Elimination::Reduced kr = elim.reduce(k, true);
+    const SparseMatrix kr = elim.reduce(k);
     if (p.rows()) {
-      SparseMatrix pr = elim.reduce(p, false).upper;
+      SparseMatrix pr = elim.reduce(p);
       p = SparseMatrix();
       solver.set_auxiliary(std::move(pr));
     }
-    const Eigen::VectorXd fr = elim.reduce_rhs(f, kr);
+    const Eigen::VectorXd fr = elim.reduce_rhs(f, k);
     Eigen::VectorXd ur;
     try {
-      out.stats = solver.solve(kr.upper, Storage::upper, fr, ur);
+      out.stats = solver.solve(kr, Storage::upper, fr, ur);
     } catch (const SingularMatrixError& e) {
       rethrow_located(e, dofs, red_to_global);
     }

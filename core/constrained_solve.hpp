@@ -25,6 +25,6 @@ struct ConstrainedSolution {
 /// reduced with K and handed to the solver (moved in, so that only one copy lives at a time).
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
                                       const std::vector<MultiPointConstraint>& mpcs, LinearSolver& solver,
-                                      ConstraintMethod method, SparseMatrix p = SparseMatrix());
+                                      ConstraintMethod method, SparseMatrix&& p = SparseMatrix());
 
 }  // namespace peribeam

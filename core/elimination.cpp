@@ -74,8 +74,7 @@ std::vector<ConstraintRow> constraint_rows(const DofMap& dofs, const std::vector
   return rows;
 }
 
-Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows)
-    : n_(n), red_(n, -1), perm_(static_cast<Eigen::Index>(n)) {
+Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows) : n_(n), red_(n, -1) {
   std::vector<long> slave_row(n, -1);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     slave_row[rows[i].slave] = static_cast<long>(i);
@@ -86,8 +85,6 @@ Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows)
       red_[e] = nr_++;
       retained_.push_back(static_cast<long>(e));
     }
-  // One symmetric permutation to [R; S] (R keeps its order) gives every block in a single pass.
-  for (std::size_t e = 0; e < n; ++e) perm_.indices()[e] = red_[e] >= 0 ? red_[e] : nr_ + slave_row[e];
   const auto ns = static_cast<Eigen::Index>(rows.size());
   std::vector<Triplet> tw;
   c_ = Eigen::VectorXd::Zero(ns);
@@ -100,35 +97,177 @@ Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows)
   wt_ = w_.transpose();
 }
 
-Elimination::Reduced Elimination::reduce(const SparseMatrix& upper, bool keep_blocks) const {
-  const auto n = static_cast<Eigen::Index>(n_);
-  const auto ns = static_cast<Eigen::Index>(slaves_.size());
-  SparseMatrix mp(n, n);
-  mp = upper.selfadjointView<Eigen::Upper>().twistedBy(perm_);
-  SparseMatrix mrr = SparseMatrix(mp.topLeftCorner(nr_, nr_)).triangularView<Eigen::Upper>();
-  SparseMatrix msr = mp.bottomLeftCorner(ns, nr_);
-  SparseMatrix mss = mp.bottomRightCorner(ns, ns);
-  mp = SparseMatrix();
-  const SparseMatrix wk = parallel_product(wt_, msr);
-  const SparseMatrix corr =
-      SparseMatrix(wk + SparseMatrix(wk.transpose())) + parallel_product(wt_, parallel_product(mss, w_));
-  Reduced out;
-  out.upper = mrr + SparseMatrix(corr.triangularView<Eigen::Upper>());
-  if (keep_blocks) {
-    out.a_sr = std::move(msr);
-    out.a_ss = std::move(mss);
+SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
+  SparseMatrix compressed;
+  const SparseMatrix* up = &upper_in;
+  if (!upper_in.isCompressed()) {
+    compressed = upper_in;
+    compressed.makeCompressed();
+    up = &compressed;
   }
-  return out;
+  const SparseMatrix& a = *up;
+  const auto ns = static_cast<Eigen::Index>(slaves_.size());
+  const SparseIndex* outer = a.outerIndexPtr();
+  const SparseIndex* inner = a.innerIndexPtr();
+  const double* val = a.valuePtr();
+  std::vector<long> slave_of(n_, -1);
+  for (std::size_t i = 0; i < slaves_.size(); ++i) slave_of[static_cast<std::size_t>(slaves_[i])] = static_cast<long>(i);
+
+  // A_RR keeps its order (R is numbered in equation order), so its columns are copied as they are.
+  SparseMatrix arr(nr_, nr_);
+  {
+    std::vector<SparseIndex> cols(static_cast<std::size_t>(nr_) + 1, 0);
+    SparseIndex nnz = 0;
+    for (std::size_t j = 0; j < n_; ++j) {
+      if (red_[j] < 0) continue;
+      for (SparseIndex k = outer[j]; k < outer[j + 1]; ++k) nnz += red_[static_cast<std::size_t>(inner[k])] >= 0;
+      cols[static_cast<std::size_t>(red_[j]) + 1] = nnz;
+    }
+    arr.resizeNonZeros(nnz);
+    std::copy(cols.begin(), cols.end(), arr.outerIndexPtr());
+    SparseIndex at = 0;
+    for (std::size_t j = 0; j < n_; ++j) {
+      if (red_[j] < 0) continue;
+      for (SparseIndex k = outer[j]; k < outer[j + 1]; ++k) {
+        const long r = red_[static_cast<std::size_t>(inner[k])];
+        if (r < 0) continue;
+        arr.innerIndexPtr()[at] = r;
+        arr.valuePtr()[at++] = val[k];
+      }
+    }
+  }
+
+  // Cross terms A_RS W + Wᵀ A_SR: X = Wᵀ A_SR is non-zero in the master rows only, next to the
+  // interface; its upper part and that of Xᵀ enter the result.
+  SparseMatrix cross_upper(nr_, nr_);
+  {
+    std::vector<Triplet> t;
+    for (std::size_t j = 0; j < n_; ++j)
+      for (SparseIndex k = outer[j]; k < outer[j + 1]; ++k) {
+        const auto i = static_cast<std::size_t>(inner[k]);
+        if (slave_of[j] >= 0 && red_[i] >= 0) t.emplace_back(slave_of[j], red_[i], val[k]);
+        else if (red_[j] >= 0 && slave_of[i] >= 0) t.emplace_back(slave_of[i], red_[j], val[k]);
+      }
+    SparseMatrix asr(ns, nr_);
+    asr.setFromTriplets(t.begin(), t.end());
+    t = {};
+    const SparseMatrix x = parallel_product(wt_, asr);
+    cross_upper = SparseMatrix(SparseMatrix(x + SparseMatrix(x.transpose())).triangularView<Eigen::Upper>());
+  }
+
+  // Wᵀ A_SS W = G + Gᵀ with G = Σ_s W_sᵀ z_s, z_s = Σ_{t<s} A_ts W_t + ½ A_ss W_s: every z_s reads
+  // one column of the stored upper triangle (no copy of A_SS, which holds most of a coupled
+  // model's stiffness), and G is accumulated densely over the masters M (the retained unknowns
+  // that some row of W names), in row blocks that the threads own.
+  std::vector<long> masters;  // M-local index -> retained index
+  std::vector<long> local(static_cast<std::size_t>(nr_), -1);
+  for (Eigen::Index c = 0; c < w_.outerSize(); ++c)
+    if (w_.outerIndexPtr()[c + 1] > w_.outerIndexPtr()[c]) {
+      local[static_cast<std::size_t>(c)] = static_cast<long>(masters.size());
+      masters.push_back(static_cast<long>(c));
+    }
+  const auto nm = static_cast<long>(masters.size());
+  // W's rows (slave -> (M-local, w)); wt_ is W's transpose in column-major order, i.e. W by rows.
+  std::vector<SparseIndex> wrow(static_cast<std::size_t>(ns) + 1, 0);
+  std::vector<std::pair<long, double>> wentry;
+  wentry.reserve(static_cast<std::size_t>(w_.nonZeros()));
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    for (SparseMatrix::InnerIterator it(wt_, s); it; ++it) wentry.emplace_back(local[it.row()], it.value());
+    wrow[static_cast<std::size_t>(s) + 1] = static_cast<SparseIndex>(wentry.size());
+  }
+  const int threads = std::max(1, omp_get_max_threads());
+  constexpr double kBlockBytes = 128.0 * 1024 * 1024;
+  const long rows_per_block =
+      std::max<long>(1, std::min<long>((nm + 2 * threads - 1) / (2 * threads),
+                                       static_cast<long>(kBlockBytes / (8.0 * std::max<long>(nm, 1)))));
+  const long blocks = nm ? (nm + rows_per_block - 1) / rows_per_block : 0;
+  // The slaves whose rows of W name a master of each block.
+  std::vector<std::vector<long>> block_slaves(static_cast<std::size_t>(blocks));
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    for (SparseIndex k = wrow[s]; k < wrow[s + 1]; ++k) {
+      auto& list = block_slaves[wentry[k].first / rows_per_block];
+      if (list.empty() || list.back() != s) list.push_back(s);
+    }
+  }
+  std::vector<std::vector<Triplet>> gt(static_cast<std::size_t>(blocks));
+#pragma omp parallel
+  {
+    std::vector<double> z(static_cast<std::size_t>(nm), 0.0);
+    std::vector<char> mark(static_cast<std::size_t>(nm), 0);
+    std::vector<long> touched;
+    std::vector<double> g;
+#pragma omp for schedule(dynamic, 1)
+    for (long b = 0; b < blocks; ++b) {
+      const long m0 = b * rows_per_block, m1 = std::min(nm, m0 + rows_per_block);
+      g.assign(static_cast<std::size_t>((m1 - m0) * nm), 0.0);
+      for (const long s : block_slaves[b]) {
+        const auto e = static_cast<std::size_t>(slaves_[s]);
+        for (SparseIndex k = outer[e]; k < outer[e + 1]; ++k) {
+          const long t = slave_of[static_cast<std::size_t>(inner[k])];
+          if (t < 0) continue;
+          const double v = static_cast<std::size_t>(inner[k]) == e ? 0.5 * val[k] : val[k];
+          for (SparseIndex q = wrow[t]; q < wrow[t + 1]; ++q) {
+            const long m = wentry[q].first;
+            if (!mark[m]) {
+              mark[m] = 1;
+              touched.push_back(m);
+            }
+            z[m] += v * wentry[q].second;
+          }
+        }
+        for (SparseIndex q = wrow[s]; q < wrow[s + 1]; ++q) {
+          const long m = wentry[q].first;
+          if (m < m0 || m >= m1) continue;
+          double* row = g.data() + (m - m0) * nm;
+          const double w = wentry[q].second;
+          for (const long c : touched) row[c] += w * z[c];
+        }
+        for (const long c : touched) {
+          z[c] = 0;
+          mark[c] = 0;
+        }
+        touched.clear();
+      }
+      // G + Gᵀ in upper storage: G(a, b) lands on (min, max), twice on the diagonal.
+      auto& out = gt[b];
+      for (long m = m0; m < m1; ++m)
+        for (long c = 0; c < nm; ++c) {
+          const double v = g[(m - m0) * nm + c];
+          if (v == 0) continue;
+          const long ra = masters[m], rb = masters[c];
+          out.emplace_back(std::min(ra, rb), std::max(ra, rb), ra == rb ? 2 * v : v);
+        }
+    }
+  }
+  std::size_t count = 0;
+  for (const auto& t : gt) count += t.size();
+  std::vector<Triplet> all;
+  all.reserve(count);
+  for (auto& t : gt) {
+    all.insert(all.end(), t.begin(), t.end());
+    t = {};
+  }
+  SparseMatrix wsw(nr_, nr_);
+  wsw.setFromTriplets(all.begin(), all.end());
+  return SparseMatrix(arr + cross_upper) + wsw;
 }
 
-Eigen::VectorXd Elimination::reduce_rhs(const Eigen::VectorXd& f, const Reduced& k) const {
+Eigen::VectorXd Elimination::reduce_rhs(const Eigen::VectorXd& f, const SparseMatrix& upper) const {
   const auto ns = static_cast<Eigen::Index>(slaves_.size());
   Eigen::VectorXd fs(ns), fr(nr_);
   for (Eigen::Index i = 0; i < ns; ++i) fs[i] = f[slaves_[static_cast<std::size_t>(i)]];
   for (std::size_t e = 0; e < n_; ++e)
     if (red_[e] >= 0) fr[red_[e]] = f[static_cast<Eigen::Index>(e)];
-  fr -= SparseMatrix(k.a_sr.transpose()) * c_;
-  fr += wt_ * (fs - k.a_ss * c_);
+  if (c_.size() && c_.cwiseAbs().maxCoeff() > 0) {
+    // A [0; c] over the n equations gives both A_RS c and A_SS c.
+    Eigen::VectorXd cf = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n_));
+    for (Eigen::Index i = 0; i < ns; ++i) cf[slaves_[static_cast<std::size_t>(i)]] = c_[i];
+    const Eigen::VectorXd ac = upper.selfadjointView<Eigen::Upper>() * cf;
+    for (std::size_t e = 0; e < n_; ++e)
+      if (red_[e] >= 0) fr[red_[e]] -= ac[static_cast<Eigen::Index>(e)];
+    for (Eigen::Index i = 0; i < ns; ++i) fs[i] -= ac[slaves_[static_cast<std::size_t>(i)]];
+  }
+  fr += wt_ * fs;
   return fr;
 }
 

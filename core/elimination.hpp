@@ -29,15 +29,11 @@ class Elimination {
   /// rows: non-empty, validated by constraint_rows; n: number of free equations.
   Elimination(std::size_t n, const std::vector<ConstraintRow>& rows);
 
-  /// A reduced symmetric operator, and the blocks of the original that the right-hand side needs.
-  struct Reduced {
-    SparseMatrix upper;       ///< Tᵀ A T = A_RR + Wᵀ A_SR + A_RS W + Wᵀ A_SS W, upper triangle (|R| × |R|)
-    SparseMatrix a_sr, a_ss;  ///< A_SR (|S| × |R|) and A_SS, kept only when asked for
-  };
-  /// Reduces A given as its upper triangle over the n equations.
-  Reduced reduce(const SparseMatrix& upper, bool keep_blocks) const;
-  /// f_red = f_R − A_SRᵀ c + Wᵀ (f_S − A_SS c), with the blocks of the stiffness kept by reduce().
-  Eigen::VectorXd reduce_rhs(const Eigen::VectorXd& f, const Reduced& k) const;
+  /// Tᵀ A T = A_RR + Wᵀ A_SR + A_RS W + Wᵀ A_SS W (|R| × |R|, upper triangle) of A given as its
+  /// upper triangle over the n equations; A_SS is read in place, never copied.
+  SparseMatrix reduce(const SparseMatrix& upper) const;
+  /// f_red = f_R − A_RS c + Wᵀ (f_S − A_SS c) with A the upper triangle reduce() was given.
+  Eigen::VectorXd reduce_rhs(const Eigen::VectorXd& f, const SparseMatrix& upper) const;
   /// u over the n equations from the retained unknowns: u_R = ur, u_S = W ur + c (c = 0 when
   /// homogeneous: mode shapes).
   Eigen::VectorXd expand(const Eigen::VectorXd& ur, bool homogeneous = false) const;
@@ -52,7 +48,6 @@ class Elimination {
   std::vector<long> red_;       ///< equation -> retained index, or −1 for a slave
   std::vector<long> slaves_;    ///< slave equation of each row
   std::vector<long> retained_;  ///< retained index -> equation
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, SparseIndex> perm_;  ///< to [R; S]
   SparseMatrix w_, wt_;
   Eigen::VectorXd c_;
 };

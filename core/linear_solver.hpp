@@ -66,7 +66,7 @@ class LinearSolver : public SceneObject {
   /// (AssembledOperator::preconditioner) and hands over with set_auxiliary before each solve.
   virtual bool wants_auxiliary() const { return false; }
   /// P for the next solve: upper triangle, the same unknowns as A. Consumed by that solve.
-  virtual void set_auxiliary(SparseMatrix p) {}
+  virtual void set_auxiliary(SparseMatrix&& p) {}
   /// Name used in results.json.
   virtual std::string kind() const = 0;
 

@@ -197,7 +197,7 @@ void Run::assemble(bool preconditioner, bool mass) {
   assembly_.fill_seconds = seconds_since(t_fill);
   assembly_.elements = assembler.element_count();
   assembly_.matrix_nnz = static_cast<std::size_t>(assembler.matrix().nonZeros());
-  system_.stiffness = assembler.take_matrix();
+  assembler.take_matrix(system_.stiffness);
   // Reported whenever the solver asks for P, with zeros when the system is one P does not apply to.
   if (solver_->wants_auxiliary()) assembly_.preconditioner_operator = OperatorResult{};
   auto other = [&](AssembledOperator op, SparseMatrix& out, OperatorResult& report) {
@@ -205,7 +205,7 @@ void Run::assemble(bool preconditioner, bool mass) {
     SystemAssembler a(dofs, op);
     a.build_pattern(progress_);
     a.fill(progress_);
-    out = a.take_matrix();
+    a.take_matrix(out);
     report = {seconds_since(t0), static_cast<std::size_t>(out.nonZeros())};
   };
   if (preconditioner) {

@@ -120,8 +120,8 @@ class Modal : public Analysis {
       mr = sys.mass;
     } else {
       elim.emplace(n, rows);
-      kr = elim->reduce(sys.stiffness, false).upper;
-      mr = elim->reduce(sys.mass, false).upper;
+      kr = elim->reduce(sys.stiffness);
+      mr = elim->reduce(sys.mass);
     }
     const auto nr = static_cast<int>(kr.rows());
     if (o_.modes >= nr)
