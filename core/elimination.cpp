@@ -46,6 +46,51 @@ SparseMatrix parallel_product(const SparseMatrix& a, const SparseMatrix& b) {
   return out;
 }
 
+/// a + b + c of compressed matrices of one size with sorted columns, merged column by column in
+/// two passes (count, then fill): linear in the nonzeros, where Eigen's sum expression inserts.
+SparseMatrix sum_of(const SparseMatrix& a, const SparseMatrix& b, const SparseMatrix& c) {
+  const Eigen::Index n = a.cols();
+  const SparseMatrix* m[3] = {&a, &b, &c};
+  SparseMatrix out(a.rows(), n);
+  std::vector<SparseIndex> outer(static_cast<std::size_t>(n) + 1, 0);
+  // Walks column j of the three, calling emit(row, value) once per distinct row in order.
+  auto merge = [&](Eigen::Index j, auto&& emit) {
+    SparseIndex k[3], end[3];
+    for (int q = 0; q < 3; ++q) {
+      k[q] = m[q]->outerIndexPtr()[j];
+      end[q] = m[q]->outerIndexPtr()[j + 1];
+    }
+    while (true) {
+      SparseIndex row = -1;
+      for (int q = 0; q < 3; ++q)
+        if (k[q] < end[q] && (row < 0 || m[q]->innerIndexPtr()[k[q]] < row)) row = m[q]->innerIndexPtr()[k[q]];
+      if (row < 0) return;
+      double v = 0;
+      for (int q = 0; q < 3; ++q)
+        if (k[q] < end[q] && m[q]->innerIndexPtr()[k[q]] == row) v += m[q]->valuePtr()[k[q]++];
+      emit(row, v);
+    }
+  };
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (Eigen::Index j = 0; j < n; ++j) {
+    SparseIndex count = 0;
+    merge(j, [&](SparseIndex, double) { ++count; });
+    outer[static_cast<std::size_t>(j) + 1] = count;
+  }
+  for (Eigen::Index j = 0; j < n; ++j) outer[j + 1] += outer[j];
+  out.resizeNonZeros(outer[n]);
+  std::copy(outer.begin(), outer.end(), out.outerIndexPtr());
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (Eigen::Index j = 0; j < n; ++j) {
+    SparseIndex at = outer[j];
+    merge(j, [&](SparseIndex row, double v) {
+      out.innerIndexPtr()[at] = row;
+      out.valuePtr()[at++] = v;
+    });
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<ConstraintRow> constraint_rows(const DofMap& dofs, const std::vector<MultiPointConstraint>& mpcs) {
@@ -249,7 +294,9 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
   }
   SparseMatrix wsw(nr_, nr_);
   wsw.setFromTriplets(all.begin(), all.end());
-  return SparseMatrix(arr + cross_upper) + wsw;
+  cross_upper.makeCompressed();
+  wsw.makeCompressed();
+  return sum_of(arr, cross_upper, wsw);
 }
 
 Eigen::VectorXd Elimination::reduce_rhs(const Eigen::VectorXd& f, const SparseMatrix& upper) const {
