@@ -1,4 +1,5 @@
-// The offscreen renderer. With tools/vtu_writer.cpp, the only files that include VTK headers.
+// The offscreen renderer of libperibeam_vtk.so (render_backend.hpp). With vtu_writer.cpp, the only files that
+// include VTK headers.
 #include "render/figures.hpp"
 
 #include <vtkActor.h>
@@ -44,7 +45,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
-#include "render/offscreen_display.hpp"
+#include "render/vtk_render.hpp"
 
 namespace peribeam {
 namespace {
@@ -186,7 +187,6 @@ struct Scene3d {
 
 Scene3d make_scene(const FigureStyle& style) {
   if (style.width < 16 || style.height < 16) throw InputError("figure size must be at least 16 × 16 pixels");
-  ensure_display();
   Scene3d s;
   s.window->SetOffScreenRendering(1);
   s.window->SetSize(style.width, style.height);
@@ -281,6 +281,8 @@ void set_point_size(vtkActor* a, double spacing, double ppl) {
 }
 
 }  // namespace
+
+namespace vtk {
 
 void render_deformed(const std::vector<FigureBody>& bodies, const DeformedView& view, const FigureStyle& style,
                      const std::filesystem::path& png) {
@@ -386,7 +388,6 @@ void render_section(const std::vector<FigureBody>& bodies, const SectionView& vi
 void render_line_plot(const LinePlot& plot, const FigureStyle& style, const std::filesystem::path& png) {
   if (style.width < 16 || style.height < 16) throw InputError("figure size must be at least 16 × 16 pixels");
   if (plot.series.empty()) throw InputError("a line plot needs at least one series");
-  ensure_display();
   vtkNew<vtkContextView> view;
   view->GetRenderer()->SetBackground(style.background[0], style.background[1], style.background[2]);
   view->GetRenderWindow()->SetOffScreenRendering(1);
@@ -457,4 +458,5 @@ PngImage read_png(const std::filesystem::path& png) {
   return out;
 }
 
+}  // namespace vtk
 }  // namespace peribeam

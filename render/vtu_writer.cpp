@@ -1,4 +1,5 @@
-#include "render/vtu_writer.hpp"
+// .vtu files through VTK, in libperibeam_vtk.so (render_backend.hpp); write_pvd, plain XML, is in render_backend.cpp.
+#include "render/vtk_render.hpp"
 
 #include <unistd.h>
 #include <vtkCellArray.h>
@@ -52,6 +53,8 @@ std::vector<VtuArray> get_arrays(vtkDataSetAttributes* source) {
 }
 
 }  // namespace
+
+namespace vtk {
 
 void write_vtu(const std::filesystem::path& path, const VtuGrid& grid) {
   if (grid.points.size() % 3) throw std::invalid_argument("vtu: points must hold x, y, z triples");
@@ -117,13 +120,5 @@ VtuGrid read_vtu(const std::filesystem::path& path) {
   return g;
 }
 
-void write_pvd(const std::filesystem::path& path, const std::vector<std::string>& files) {
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  int part = 0;
-  for (const auto& f : files)
-    xml += "    <DataSet timestep=\"0\" part=\"" + std::to_string(part++) + "\" file=\"" + f + "\"/>\n";
-  xml += "  </Collection>\n</VTKFile>\n";
-  write_file_atomic(path, xml);
-}
-
+}  // namespace vtk
 }  // namespace peribeam
