@@ -25,7 +25,10 @@ struct BeamOptions {
   int taylor_order = 1;             ///< N of TE-N
   bool poisson_correction = false;  ///< TE: decoupled normal stresses (σ = E ε for normal components)
   double from = 0, to = 1;          ///< axis span (y, length)
-  int elements = 10;
+  int elements = 10;                ///< equal elements over [from, to], unless element_ends is given
+  /// Element boundaries y_0 = from < … < y_E = to of a graded axis or of explicit nodes (length);
+  /// empty = `elements` equal elements (axial_mesh.hpp).
+  std::vector<double> element_ends;
   int element_order = 3;  ///< 1 = B2, 2 = B3, 3 = B4
   AxialIntegration integration = AxialIntegration::full;
   std::vector<Removal> removals;

@@ -20,14 +20,14 @@ std::string point_text(const Vec3& x) {
 }
 
 CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& material, BeamOptions options)
-    : mesh_(std::move(mesh)), opt_(std::move(options)) {
+    : mesh_(std::move(mesh)), opt_(std::move(options)), axis_(opt_) {
   const SectionMesh& m = *mesh_;
   if (m.cells.empty()) throw InputError("the section has no cells");
   if (!(opt_.to > opt_.from)) throw InputError("the beam axis needs to > from");
   if (opt_.elements < 1) throw InputError("the beam needs at least one element");
   if (opt_.element_order < 1 || opt_.element_order > 3) throw InputError("beam elements are B2, B3 or B4");
   const int p = opt_.element_order;
-  const double le = (opt_.to - opt_.from) / opt_.elements;
+  const int n_elements = axis_.elements();
   expansion_ = make_expansion(m, opt_);
   terms_ = expansion_->terms();
 
@@ -57,24 +57,33 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
   }
 
   // Active cells per element (variable section).
-  active_.assign(opt_.elements, {});
+  active_.assign(n_elements, {});
   for (auto& a : active_)
     for (int c = 0; c < static_cast<int>(m.cells.size()); ++c) a.push_back(c);
-  const double tol = 1e-9 * (std::abs(opt_.from) + std::abs(opt_.to) + le);
-  auto on_boundary = [&](double y) {
-    const double s = (y - opt_.from) / le;
-    return std::abs(s - std::round(s)) * le <= tol && s > -0.5 && s < opt_.elements + 0.5;
+  const double tol = 1e-9 * (std::abs(opt_.from) + std::abs(opt_.to) + axis_.length(0));
+  auto on_boundary = [&](double y) { return axis_.boundary_at(y, tol) >= 0; };
+  // Where the spans may start and end, for messages.
+  auto boundaries_text = [&] {
+    std::ostringstream o;
+    if (axis_.uniform()) {
+      o << "every " << axis_.length(0) << " from y = " << opt_.from;
+    } else {
+      o << "y =";
+      for (int k = 0; k <= n_elements && k < 12; ++k) o << " " << axis_.node_y(k * p);
+      if (n_elements >= 12) o << " …";
+    }
+    return o.str();
   };
   for (const Removal& r : opt_.removals) {
     if (!(r.to > r.from)) throw InputError("a removed span needs to > from");
     if (!on_boundary(r.from) || !on_boundary(r.to)) {
       std::ostringstream o;
-      o << "the removed span [" << r.from << ", " << r.to << "] must start and end on element boundaries (every " << le
-        << " from y = " << opt_.from << ")";
+      o << "the removed span [" << r.from << ", " << r.to << "] must start and end on element boundaries ("
+        << boundaries_text() << ")";
       throw InputError(o.str());
     }
-    const int e0 = static_cast<int>(std::lround((r.from - opt_.from) / le));
-    const int e1 = static_cast<int>(std::lround((r.to - opt_.from) / le));
+    const int e0 = axis_.boundary_at(r.from, tol);
+    const int e1 = axis_.boundary_at(r.to, tol);
     for (int e = e0; e < e1; ++e) {
       auto& a = active_[e];
       a.erase(std::remove_if(a.begin(), a.end(),
@@ -85,25 +94,25 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     }
   }
 
-  kinematic_only_.assign(opt_.elements, 0);
+  kinematic_only_.assign(n_elements, 0);
   for (const auto& [from, to] : opt_.kinematic_only) {
     if (!(to > from) || !on_boundary(from) || !on_boundary(to)) {
       std::ostringstream o;
       o << "the kinematic_only span [" << from << ", " << to << "] must be non-empty and start and end on element "
-        << "boundaries (every " << le << " from y = " << opt_.from << ")";
+        << "boundaries (" << boundaries_text() << ")";
       throw InputError(o.str());
     }
-    for (long e = std::lround((from - opt_.from) / le); e < std::lround((to - opt_.from) / le); ++e) kinematic_only_[e] = 1;
+    for (int e = axis_.boundary_at(from, tol); e < axis_.boundary_at(to, tol); ++e) kinematic_only_[e] = 1;
   }
 
   // Section pieces and their nuclei, computed once: per cell (LE), per active cell set (TE).
   const std::vector<std::vector<SectionPiece>> pieces = expansion_->pieces(active_, cell_material_);
 
   // Body nodes: the (beam node, term) pairs some kept element uses.
-  const int n_beam_nodes = opt_.elements * p + 1;
+  const int n_beam_nodes = n_elements * p + 1;
   node_of_pair_.assign(static_cast<std::size_t>(n_beam_nodes) * terms_, -1);
   std::vector<char> used(node_of_pair_.size(), 0);
-  for (int e = 0; e < opt_.elements; ++e)
+  for (int e = 0; e < n_elements; ++e)
     for (int jl = 0; jl <= p; ++jl)
       for (const SectionPiece& piece : pieces[e])
         for (int t : piece.terms) used[static_cast<std::size_t>(e * p + jl) * terms_ + t] = 1;
@@ -114,21 +123,27 @@ CufBeam::CufBeam(std::shared_ptr<const SectionMesh> mesh, const Material& materi
     }
   if (node_pairs_.empty()) throw InputError("every element of the beam has all its section parts removed");
 
-  axial_ = axial_integrals(p, le, opt_.integration);
-  axial_mass_ = axial_integrals(p, le, AxialIntegration::full)[0];  // kind 0: N_j N_i
+  // Axial integrals per element length: one set for equal elements, one per distinct length else.
+  std::vector<double> lengths;
+  for (int e = 0; e < n_elements; ++e) {
+    const double le = axis_.length(e);
+    auto it = std::find(lengths.begin(), lengths.end(), le);
+    if (it == lengths.end()) {
+      it = lengths.insert(lengths.end(), le);
+      axial_.push_back(axial_integrals(p, le, opt_.integration));
+      axial_mass_.push_back(axial_integrals(p, le, AxialIntegration::full)[0]);  // kind 0: N_j N_i
+    }
+    axial_of_.push_back(static_cast<int>(it - lengths.begin()));
+  }
 
   // Elements.
-  for (int e = 0; e < opt_.elements; ++e)
+  for (int e = 0; e < n_elements; ++e)
     for (const SectionPiece& piece : pieces[e]) {
       Element el{e, {}, piece.nuclei};
       for (int jl = 0; jl <= p; ++jl)
         for (int t : piece.terms) el.nodes.push_back(static_cast<std::size_t>(pair_node(e * p + jl, t)));
       elements_.push_back(std::move(el));
     }
-}
-
-double CufBeam::node_y(int i) const {
-  return opt_.from + (opt_.to - opt_.from) * i / (static_cast<double>(opt_.elements) * opt_.element_order);
 }
 
 int CufBeam::kept_elements() const {
@@ -157,11 +172,12 @@ void CufBeam::check_support(const std::vector<bool>& held) const {
 
 void CufBeam::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
   const auto& sections = elements_[e].sections;
-  cuf::element_matrix(q_[sections[0].first], *sections[0].second, axial_, ke);
+  const NineMatrices& axial = axial_[axial_of_[elements_[e].beam_element]];
+  cuf::element_matrix(q_[sections[0].first], *sections[0].second, axial, ke);
   if (sections.size() > 1) {
     Eigen::MatrixXd part;
     for (std::size_t k = 1; k < sections.size(); ++k) {
-      cuf::element_matrix(q_[sections[k].first], *sections[k].second, axial_, part);
+      cuf::element_matrix(q_[sections[k].first], *sections[k].second, axial, part);
       ke += part;
     }
   }
@@ -177,7 +193,8 @@ void CufBeam::check_mass() const {
 
 void CufBeam::mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const {
   const Element& el = elements_[e];
-  const Eigen::Index nb = axial_mass_.rows();
+  const Eigen::MatrixXd& axial_mass = axial_mass_[axial_of_[el.beam_element]];
+  const Eigen::Index nb = axial_mass.rows();
   const Eigen::Index m = static_cast<Eigen::Index>(el.nodes.size()) / nb;
   me.setZero(3 * nb * m, 3 * nb * m);
   if (kinematic_only_[el.beam_element]) return;
@@ -189,7 +206,7 @@ void CufBeam::mass_element_matrix(std::size_t e, Eigen::MatrixXd& me) const {
       for (Eigen::Index i = 0; i < nb; ++i)
         for (Eigen::Index sr = 0; sr < m; ++sr)
           for (Eigen::Index tau = 0; tau < m; ++tau) {
-            const double v = rho * ff(sr, tau) * axial_mass_(j, i);
+            const double v = rho * ff(sr, tau) * axial_mass(j, i);
             for (int c = 0; c < 3; ++c) me(3 * (j * m + sr) + c, 3 * (i * m + tau) + c) += v;
           }
   }
@@ -211,14 +228,11 @@ bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) co
 }
 
 int CufBeam::element_of(double y, double x, double z, double tol) const {
-  const double le = (opt_.to - opt_.from) / opt_.elements;
   if (y < opt_.from - tol || y > opt_.to + tol) return -1;
-  const int guess = std::clamp(static_cast<int>(std::floor((y - opt_.from) / le)), 0, opt_.elements - 1);
-  Evaluated scratch;
+  const int guess = axis_.element_near(y);
   for (int e : {guess, guess - 1, guess + 1}) {
-    if (e < 0 || e >= opt_.elements || active_[e].empty()) continue;
-    const double y0 = opt_.from + e * le;
-    if (y < y0 - tol || y > y0 + le + tol) continue;
+    if (e < 0 || e >= axis_.elements() || active_[e].empty()) continue;
+    if (y < axis_.start(e) - tol || y > axis_.end(e) + tol) continue;
     if (locate(*mesh_, Eigen::Vector2d(x, z), tol, active_[e]).cell >= 0) return e;
   }
   return -1;
@@ -232,8 +246,8 @@ CufBeam::AxialPoint CufBeam::axial_point(const Vec3& x) const {
   a.element = element_of(x[1], x[0], x[2], tol);
   if (a.element < 0) throw InputError("point " + point_text(x) + " is outside beam '" + name() + "'");
   evaluate(a.element, x[0], x[2], tol, a.section);
-  const double le = (opt_.to - opt_.from) / opt_.elements;
-  const double xi = std::clamp(2 * (x[1] - (opt_.from + a.element * le)) / le - 1, -1.0, 1.0);
+  const double le = axis_.length(a.element);
+  const double xi = std::clamp(2 * (x[1] - axis_.start(a.element)) / le - 1, -1.0, 1.0);
   lagrange_1d(opt_.element_order, xi, a.n, a.dn);
   for (int j = 0; j <= opt_.element_order; ++j) a.dn[j] *= 2 / le;  // d/dy
   return a;
@@ -300,15 +314,14 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
   const bool quadratic = m.order == 2;
   const int a_cells = std::max(axial_cells, 1);
   const int per_element = quadratic ? 2 * a_cells : a_cells;  // axial point intervals per element
-  const double le = (opt_.to - opt_.from) / opt_.elements;
-  const std::size_t axial_points = static_cast<std::size_t>(opt_.elements) * per_element + 1;
+  const std::size_t axial_points = static_cast<std::size_t>(axis_.elements()) * per_element + 1;
   std::vector<long> id(m.nodes.size() * axial_points, -1);
   // A point is shared by every cell that meets it, so the solid is conforming where the beam is.
   auto point = [&](int node, int a) {
     long& k = id[static_cast<std::size_t>(node) * axial_points + a];
     if (k < 0) {
       k = static_cast<long>(out.points.size());
-      out.points.emplace_back(m.nodes[node][0], opt_.from + a * le / per_element, m.nodes[node][1]);
+      out.points.emplace_back(m.nodes[node][0], axis_.point_y(a, per_element), m.nodes[node][1]);
     }
     return k;
   };
@@ -324,7 +337,7 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
   static constexpr int lin_order[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                                           {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   const int n1 = m.order + 1;
-  for (int e = 0; e < opt_.elements; ++e)
+  for (int e = 0; e < axis_.elements(); ++e)
     for (int c : active_[e]) {
       const auto& cell = m.cells[c];
       if (quadratic) {
@@ -349,7 +362,7 @@ OutputMesh CufBeam::output_mesh(int axial_cells) const {
           }
     }
   const SectionProperties props = compute_properties(m);
-  for (int i = 0; i <= opt_.elements * opt_.element_order; ++i)
+  for (int i = 0; i <= axis_.elements() * opt_.element_order; ++i)
     out.axis.emplace_back(props.centroid[0], node_y(i), props.centroid[1]);
   return out;
 }
@@ -360,7 +373,8 @@ void CufBeam::describe(nlohmann::json& out) const {
   expansion_->describe(out);
   out["expansion_terms"] = terms_;
   out["beam_element"] = elem[opt_.element_order];
-  out["beam_elements"] = opt_.elements;
+  out["beam_elements"] = axis_.elements();
+  if (!axis_.uniform()) out["axial_element_lengths"] = {axis_.min_length(), axis_.max_length()};
   out["kinematic_only_elements"] = std::count(kinematic_only_.begin(), kinematic_only_.end(), 1);
   out["beam_elements_kept"] = kept_elements();
   out["axial_integration"] = integ[static_cast<int>(opt_.integration)];

@@ -11,6 +11,7 @@
 #include "core/material.hpp"
 #include "core/registry.hpp"
 #include "geometry/section_mesh.hpp"
+#include "plugins/cuf_beam/axial_mesh.hpp"
 #include "plugins/cuf_beam/beam_options.hpp"
 #include "plugins/cuf_beam/cuf_kernels.hpp"
 #include "plugins/cuf_beam/expansion.hpp"
@@ -69,7 +70,9 @@ class CufBeam : public Body {
   /// Cells active in beam element e (empty when the element is dropped).
   const std::vector<int>& active_cells(int e) const { return active_[e]; }
   /// y of beam node i.
-  double node_y(int i) const;
+  double node_y(int i) const { return axis_.node_y(i); }
+  /// The beam's elements along the axis.
+  const AxialMesh& axis() const { return axis_; }
 
  private:
   struct Element {
@@ -112,8 +115,10 @@ class CufBeam : public Body {
   std::vector<long> node_of_pair_;               ///< (beam node, term) -> body node or −1
   std::vector<Element> elements_;
   std::vector<char> kinematic_only_;  // per beam element: no stiffness (BeamOptions::kinematic_only)
-  NineMatrices axial_;                ///< equal-length elements share it
-  Eigen::MatrixXd axial_mass_;        ///< ∫ N_j N_i dy, full rule
+  AxialMesh axis_;
+  std::vector<NineMatrices> axial_;          ///< per distinct element length (equal elements share one)
+  std::vector<Eigen::MatrixXd> axial_mass_;  ///< ∫ N_j N_i dy, full rule, likewise
+  std::vector<int> axial_of_;                ///< per beam element: its entry of axial_ and axial_mass_
 };
 
 /// "(x, y, z)" for messages.

@@ -14,10 +14,11 @@ LineLoad::LineLoad(const LineLoadOptions& o, const ParamSet& p, BuildContext& ct
   const Vec3 qv(o.force_per_length[0], o.force_per_length[1], o.force_per_length[2]);
   force_ = qv * (y1 - y0);
   const BeamOptions& bo = body_->options();
-  const double le = (bo.to - bo.from) / bo.elements;
+  const AxialMesh& axis = body_->axis();
   const GaussRule g = gauss_legendre(bo.element_order + 2);
-  for (int e = 0; e < bo.elements; ++e) {
-    const double a = std::max(y0, bo.from + e * le), b = std::min(y1, bo.from + (e + 1) * le);
+  for (int e = 0; e < axis.elements(); ++e) {
+    const double a = std::max(y0, axis.start(e));
+    const double b = std::min(y1, axis.uniform() ? bo.from + (e + 1) * axis.length(e) : axis.end(e));
     if (b <= a) continue;
     for (std::size_t k = 0; k < g.x.size(); ++k) {
       const Vec3 x(xz[0], (a + b) / 2 + (b - a) / 2 * g.x[k], xz[1]);

@@ -1,10 +1,12 @@
 // Registration of plugin cuf_beam: the cuf_beam body's options and factory (scene parameters to
 // BeamOptions), and the loads surface_traction and line_load.
+#include <cmath>
 #include <variant>
 
 #include "core/build_context.hpp"
 #include "core/error.hpp"
 #include "core/options.hpp"
+#include "geometry/section_layout.hpp"  // number_text
 #include "plugins/cuf_beam/cuf_beam.hpp"
 #include "plugins/cuf_beam/line_load.hpp"
 #include "plugins/cuf_beam/surface_traction.hpp"
@@ -35,17 +37,41 @@ struct LagrangeOptions {
   void fields(F&) {}
 };
 
+/// axis.grading: element lengths growing geometrically away from chosen points.
+struct GradingOptions {
+  double ratio = 1;
+  std::vector<std::string> towards{"ends"};
+  std::vector<double> at;  ///< length
+  template <class F>
+  void fields(F& f) {
+    f("ratio", ratio, "largest over smallest element length within each piece of the axis (1: equal lengths, the default)")
+        .in_range(1.0, 1e6);
+    f("towards", towards,
+      "where the elements are smallest: from, to, ends (both), spans (the ends of every remove and kinematic_only "
+      "span)");
+    f("at", at, "further points where the elements are smallest (load patches, PD interfaces); element boundaries")
+        .with_unit("length");
+  }
+};
+
 /// axis: the span of y and its elements.
 struct AxisOptions {
   double from = 0, to = 0;  ///< length
   int elements = 10;
   int element_order = 3;
   AxialIntegration integration = AxialIntegration::full;
+  GradingOptions grading;
+  std::vector<double> nodes;  ///< length
   template <class F>
   void fields(F& f) {
     f("from", from, "y of the first end").with_unit("length").require();
     f("to", to, "y of the second end").with_unit("length").require();
-    f("elements", elements, "number of beam elements (equal lengths)").in_range(1.0, 1e6);
+    f("elements", elements, "number of beam elements (equal lengths unless graded)").in_range(1.0, 1e6);
+    f("grading", grading,
+      "graded element lengths: {ratio: 4, towards: [ends]}; the axis is cut at every span end and grading point, "
+      "each piece gets elements in proportion to its length");
+    f("nodes", nodes, "explicit element boundaries, increasing from `from` to `to` (instead of elements and grading)")
+        .with_unit("length");
     f.choice("element", element_order, {{"B2", 1}, {"B3", 2}, {"B4", 3}},
              "beam element: B2 (linear), B3 (quadratic), B4 (cubic)");
     f.choice("integration", integration,
@@ -120,6 +146,57 @@ struct CufBeamOptions {
   }
 };
 
+/// Element boundaries of a graded axis or of explicit nodes (empty: equal elements), checked
+/// against the axis and located at `axis` (its parameters); spans of `b` are element boundaries.
+std::vector<double> element_ends(const AxisOptions& o, const BeamOptions& b, const ParamSet& axis) {
+  auto given = [&](const char* key) {
+    const auto it = axis.defaulted.find(key);
+    return axis.has(key) && it != axis.defaulted.end() && !it->second;
+  };
+  const double tol = 1e-9 * (std::abs(o.from) + std::abs(o.to) + (o.to - o.from));
+  if (!o.nodes.empty()) {
+    if (given("elements")) axis.fail("nodes", "give either nodes or elements, not both");
+    if (given("grading")) axis.fail("nodes", "give either nodes or grading, not both");
+    if (o.nodes.size() < 2) axis.fail("nodes", "an axis needs at least two nodes");
+    if (std::abs(o.nodes.front() - o.from) > tol || std::abs(o.nodes.back() - o.to) > tol)
+      axis.fail("nodes",
+                "the nodes must start at 'from' (" + number_text(o.from) + ") and end at 'to' (" + number_text(o.to) + ")");
+    for (std::size_t k = 1; k < o.nodes.size(); ++k)
+      if (!(o.nodes[k] > o.nodes[k - 1] + tol))
+        axis.fail("nodes",
+                  "the nodes must increase: " + number_text(o.nodes[k - 1]) + " is followed by " + number_text(o.nodes[k]));
+    std::vector<double> ends = o.nodes;
+    ends.front() = o.from;
+    ends.back() = o.to;
+    return ends;
+  }
+  if (!(o.grading.ratio > 1)) return {};
+  std::vector<double> spans, targets;
+  for (const Removal& r : b.removals) spans.insert(spans.end(), {r.from, r.to});
+  for (const auto& [from, to] : b.kinematic_only) spans.insert(spans.end(), {from, to});
+  const ParamSet& grading = axis.object("grading");
+  for (const std::string& t : o.grading.towards) {
+    if (t == "from" || t == "ends") targets.push_back(o.from);
+    if (t == "to" || t == "ends") targets.push_back(o.to);
+    if (t == "spans") targets.insert(targets.end(), spans.begin(), spans.end());
+    if (t != "from" && t != "to" && t != "ends" && t != "spans")
+      grading.fail("towards", "unknown grading target '" + t + "' (from, to, ends, spans; points go in 'at')");
+  }
+  for (double y : o.grading.at) {
+    if (!(y > o.from - tol && y < o.to + tol))
+      grading.fail("at", "grading point " + number_text(y) + " lies outside the axis [" + number_text(o.from) + ", " +
+                             number_text(o.to) + "]");
+    targets.push_back(y);
+  }
+  std::vector<double> breaks = spans;
+  breaks.insert(breaks.end(), o.grading.at.begin(), o.grading.at.end());
+  try {
+    return graded_element_ends(o.from, o.to, o.elements, o.grading.ratio, breaks, targets);
+  } catch (const InputError& e) {
+    axis.fail("elements", e.message());
+  }
+}
+
 /// The beam `o` describes; `p` (its validated parameters) locates what the options alone cannot check.
 std::shared_ptr<Body> make_cuf_beam(const CufBeamOptions& o, const ParamSet& p, BuildContext& ctx) {
   auto sec = ctx.section<MeshedSection>(p, "section", "meshed section");
@@ -155,6 +232,8 @@ std::shared_ptr<Body> make_cuf_beam(const CufBeamOptions& o, const ParamSet& p, 
     b.removals.push_back(rem);
   }
   for (const auto& span : o.kinematic_only) b.kinematic_only.emplace_back(span.from, span.to);
+  b.element_ends = element_ends(o.axis, b, p.object("axis"));
+  if (!b.element_ends.empty()) b.elements = static_cast<int>(b.element_ends.size()) - 1;
   const auto& part_materials = p.objects("part_materials");
   for (std::size_t k = 0; k < o.part_materials.size(); ++k) {
     const Material& mat = ctx.material(*part_materials[k], "material");
