@@ -1,4 +1,6 @@
 // The `peribeam` command: run, check, plugins, describe, version.
+#include <malloc.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -327,6 +329,13 @@ int bench_command(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // glibc serves blocks above a threshold that starts at 128 KiB with fresh mmap pages and unmaps
+  // them on free, so CHOLMOD's and the assembly's many few-MiB work arrays page-fault anew each
+  // time (the L9 scene's symbolic analysis took 4× longer, a third of its time in the kernel).
+  // Up to 32 MiB (glibc's largest threshold) blocks come from the heap and are reused; larger
+  // ones, the matrices and factors of big models, are still returned to the system when freed.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   try {
     Args a = parse_args(argc, argv);
     if (a.command.empty() || a.command == "help") {
