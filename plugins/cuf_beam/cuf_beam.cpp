@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -228,11 +229,16 @@ bool CufBeam::evaluate(int e, double x, double z, double tol, Evaluated& out) co
 }
 
 int CufBeam::element_of(double y, double x, double z, double tol) const {
-  if (y < opt_.from - tol || y > opt_.to + tol) return -1;
+  // Element ends are sums of lengths and can miss the scene's `from` and `to` (or a span end) by a
+  // few ulps: 5·(1000/6) + 1000/6 < 1000. Along the axis a point is matched within that much even
+  // when the caller asks for no tolerance (a traction patch exactly on the end section).
+  const double ulps = 16 * std::numeric_limits<double>::epsilon() * (std::abs(opt_.from) + std::abs(opt_.to));
+  const double ty = std::max(tol, ulps);
+  if (y < opt_.from - ty || y > opt_.to + ty) return -1;
   const int guess = axis_.element_near(y);
   for (int e : {guess, guess - 1, guess + 1}) {
     if (e < 0 || e >= axis_.elements() || active_[e].empty()) continue;
-    if (y < axis_.start(e) - tol || y > axis_.end(e) + tol) continue;
+    if (y < axis_.start(e) - ty || y > axis_.end(e) + ty) continue;
     if (locate(*mesh_, Eigen::Vector2d(x, z), tol, active_[e]).cell >= 0) return e;
   }
   return -1;

@@ -161,3 +161,14 @@ TEST(AxialMesh, BadAxisValuesAreLocated) {
     EXPECT_NE(e.find(c.message), std::string::npos) << c.axis << ": " << e;
   }
 }
+
+TEST(AxialMesh, TractionOnTheEndSectionWhateverTheElementCount) {
+  // Node positions are sums of element lengths: with 6 or 11 equal elements the last node misses
+  // y = 1000 by an ulp; the traction patch on the end section must still be found.
+  const auto ref = test::run_shipped_scene("ibeam_l9.yaml", {{"outputs", "[]"}, {"bodies.beam.axis.elements", "12"}});
+  const double want = ref["probes"]["B"]["displacement"][2].get<double>();
+  for (const char* n : {"6", "11"}) {
+    const auto j = test::run_shipped_scene("ibeam_l9.yaml", {{"outputs", "[]"}, {"bodies.beam.axis.elements", n}});
+    EXPECT_NEAR(j["probes"]["B"]["displacement"][2].get<double>(), want, 0.02 * std::abs(want)) << n << " elements";
+  }
+}
