@@ -115,9 +115,6 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
   if (k_.rows() != static_cast<Eigen::Index>(dofs_.free_count()))
     throw std::logic_error("SystemAssembler::fill before build_pattern");
   std::fill(k_.valuePtr(), k_.valuePtr() + k_.nonZeros(), 0.0);
-  const SparseIndex* outer = k_.outerIndexPtr();
-  const SparseIndex* inner = k_.innerIndexPtr();
-  double* values = k_.valuePtr();
   const bool lift = dofs_.has_nonzero_fixed();
   const std::size_t n_elems = elem_body_.size();
   Progress progress("assembly", n_elems, show_progress);
@@ -130,64 +127,91 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
       if (op_ == AssembledOperator::stiffness) body->element_matrix(local_e, ke);
       else if (op_ == AssembledOperator::preconditioner) body->preconditioner_element_matrix(local_e, ke);
       else body->mass_element_matrix(local_e, ke);
-      const std::size_t* nodes = elem_nodes_.data() + elem_ptr_[e];
-      const std::size_t nn = elem_ptr_[e + 1] - elem_ptr_[e];
-      for (std::size_t b = 0; b < nn; ++b) {
-        const std::size_t gb = nodes[b];
-        long cols[3];
-        long ref = -1;
-        for (int cb = 0; cb < 3; ++cb) {
-          cols[cb] = dofs_.equation(3 * gb + cb);
-          if (ref < 0 && cols[cb] >= 0) ref = cols[cb];
-        }
-        if (ref < 0) continue;
-        // The rows of a node ga <= gb sit at the same offset in each of gb's three columns (the rows
-        // above the diagonal node are identical, and the diagonal node comes last): one search serves all.
-        const SparseIndex* first = inner + outer[ref];
-        const SparseIndex* last = inner + outer[ref + 1];
-        for (std::size_t a = 0; a < nn; ++a) {
-          const std::size_t ga = nodes[a];
-          if (ga > gb) continue;
-          long first_row = -1;
-          for (int ca = 0; ca < 3 && first_row < 0; ++ca) first_row = dofs_.equation(3 * ga + ca);
-          if (first_row < 0) continue;
-          const SparseIndex rel = std::lower_bound(first, last, first_row) - first;
-          for (int cb = 0; cb < 3; ++cb) {
-            const long col = cols[cb];
-            if (col < 0) continue;
-            SparseIndex pos = outer[col] + rel;
-            for (int ca = 0; ca < 3; ++ca) {
-              if (ga == gb && ca > cb) break;
-              if (dofs_.equation(3 * ga + ca) < 0) continue;
-              const double v = ke(3 * a + ca, 3 * b + cb);
-#pragma omp atomic
-              values[pos] += v;
-              ++pos;
-            }
-          }
-        }
-      }
-      if (lift) {
-        for (std::size_t b = 0; b < nn; ++b)
-          for (int cb = 0; cb < 3; ++cb) {
-            const std::size_t gq = 3 * nodes[b] + cb;
-            if (dofs_.equation(gq) >= 0) continue;
-            const double uq = dofs_.fixed_value(gq);
-            if (uq == 0) continue;
-            for (std::size_t a = 0; a < nn; ++a)
-              for (int ca = 0; ca < 3; ++ca) {
-                const long r = dofs_.equation(3 * nodes[a] + ca);
-                if (r < 0) continue;
-                const double v = ke(3 * a + ca, 3 * b + cb) * uq;
-#pragma omp atomic
-                rhs[r] -= v;
-              }
-          }
-      }
+      add_element(e, ke, 1.0, rhs, lift);
       progress.tick();
     }
   }
   progress.done();
+}
+
+void SystemAssembler::add_element(std::size_t e, const Eigen::MatrixXd& ke, double scale, Eigen::VectorXd& rhs,
+                                  bool lift) {
+  const SparseIndex* outer = k_.outerIndexPtr();
+  const SparseIndex* inner = k_.innerIndexPtr();
+  double* values = k_.valuePtr();
+  const std::size_t* nodes = elem_nodes_.data() + elem_ptr_[e];
+  const std::size_t nn = elem_ptr_[e + 1] - elem_ptr_[e];
+  for (std::size_t b = 0; b < nn; ++b) {
+    const std::size_t gb = nodes[b];
+    long cols[3];
+    long ref = -1;
+    for (int cb = 0; cb < 3; ++cb) {
+      cols[cb] = dofs_.equation(3 * gb + cb);
+      if (ref < 0 && cols[cb] >= 0) ref = cols[cb];
+    }
+    if (ref < 0) continue;
+    // The rows of a node ga <= gb sit at the same offset in each of gb's three columns (the rows
+    // above the diagonal node are identical, and the diagonal node comes last): one search serves all.
+    const SparseIndex* first = inner + outer[ref];
+    const SparseIndex* last = inner + outer[ref + 1];
+    for (std::size_t a = 0; a < nn; ++a) {
+      const std::size_t ga = nodes[a];
+      if (ga > gb) continue;
+      long first_row = -1;
+      for (int ca = 0; ca < 3 && first_row < 0; ++ca) first_row = dofs_.equation(3 * ga + ca);
+      if (first_row < 0) continue;
+      const SparseIndex rel = std::lower_bound(first, last, first_row) - first;
+      for (int cb = 0; cb < 3; ++cb) {
+        const long col = cols[cb];
+        if (col < 0) continue;
+        SparseIndex pos = outer[col] + rel;
+        for (int ca = 0; ca < 3; ++ca) {
+          if (ga == gb && ca > cb) break;
+          if (dofs_.equation(3 * ga + ca) < 0) continue;
+          const double v = scale * ke(3 * a + ca, 3 * b + cb);
+#pragma omp atomic
+          values[pos] += v;
+          ++pos;
+        }
+      }
+    }
+  }
+  if (lift) {
+    for (std::size_t b = 0; b < nn; ++b)
+      for (int cb = 0; cb < 3; ++cb) {
+        const std::size_t gq = 3 * nodes[b] + cb;
+        if (dofs_.equation(gq) >= 0) continue;
+        const double uq = dofs_.fixed_value(gq);
+        if (uq == 0) continue;
+        for (std::size_t a = 0; a < nn; ++a)
+          for (int ca = 0; ca < 3; ++ca) {
+            const long r = dofs_.equation(3 * nodes[a] + ca);
+            if (r < 0) continue;
+            const double v = scale * ke(3 * a + ca, 3 * b + cb) * uq;
+#pragma omp atomic
+            rhs[r] -= v;
+          }
+      }
+  }
+}
+
+void SystemAssembler::update(const Body& body, std::span<const std::size_t> elements, double sign, Eigen::VectorXd& rhs) {
+  if (op_ != AssembledOperator::stiffness) throw std::logic_error("SystemAssembler::update assembles the stiffness only");
+  const auto first = std::find_if(elem_body_.begin(), elem_body_.end(), [&](const auto& eb) { return eb.first == &body; });
+  if (first == elem_body_.end()) throw std::logic_error("SystemAssembler::update: body '" + body.name() + "' has no elements");
+  const std::size_t e0 = static_cast<std::size_t>(first - elem_body_.begin());
+  const bool lift = dofs_.has_nonzero_fixed();
+  const long ne = static_cast<long>(elements.size());
+#pragma omp parallel
+  {
+    Eigen::MatrixXd ke;
+#pragma omp for schedule(dynamic, 4)
+    for (long k = 0; k < ne; ++k) {
+      const std::size_t local_e = elements[static_cast<std::size_t>(k)];
+      body.element_matrix(local_e, ke);
+      add_element(e0 + local_e, ke, sign, rhs, lift);
+    }
+  }
 }
 
 Eigen::VectorXd internal_force(const Body& body, const Eigen::VectorXd& u) {

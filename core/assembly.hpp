@@ -1,6 +1,8 @@
 #pragma once
 /// Global stiffness assembly: the sparsity pattern is built once from element connectivity, then
 /// element matrices are added into it in parallel.
+#include <span>
+
 #include "core/dof_map.hpp"
 #include "core/progress.hpp"
 #include "core/types.hpp"
@@ -25,6 +27,10 @@ class SystemAssembler {
   void fill(Eigen::VectorXd& rhs, bool show_progress = false);
   /// Fills the matrix without a right-hand side (operators other than the stiffness).
   void fill(bool show_progress = false);
+  /// Adds sign × the stiffness of the given elements of `body` (body-local element numbers) to the
+  /// filled matrix and their lifting to `rhs`: K changes where a body's elements changed (broken
+  /// bonds) without a full fill — subtract the old matrices, change the body, add the new ones.
+  void update(const Body& body, std::span<const std::size_t> elements, double sign, Eigen::VectorXd& rhs);
   /// The assembled matrix: upper triangle, free_count() × free_count().
   const SparseMatrix& matrix() const { return k_; }
   /// Moves the matrix out.
@@ -39,6 +45,8 @@ class SystemAssembler {
   std::vector<std::size_t> elem_ptr_, elem_nodes_;
   std::vector<std::pair<const Body*, std::size_t>> elem_body_;
   SparseMatrix k_;
+  /// Adds scale × ke of element e (global element number) into k_ and, when lift, −scale·K_fc u_c to rhs.
+  void add_element(std::size_t e, const Eigen::MatrixXd& ke, double scale, Eigen::VectorXd& rhs, bool lift);
 };
 
 /// Internal force f_int = K u of one body for body-local dofs u (all dofs, fixed ones included).

@@ -15,26 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Eigen preconditioner interface over a CHOLMOD factor of an auxiliary matrix P ≈ A (built before
-/// the iteration starts; compute() has nothing left to do).
-struct FactorPreconditioner {
-  CholmodFactor* factor = nullptr;
-  template <class M>
-  FactorPreconditioner& analyzePattern(const M&) {
-    return *this;
-  }
-  template <class M>
-  FactorPreconditioner& factorize(const M&) {
-    return *this;
-  }
-  template <class M>
-  FactorPreconditioner& compute(const M&) {
-    return *this;
-  }
-  Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return factor->solve(r); }
-  Eigen::ComputationInfo info() const { return factor ? Eigen::Success : Eigen::InvalidInput; }
-};
-
 class CgSolver : public LinearSolver {
  public:
   CgSolver(std::string preconditioner, double rel_tol, long max_iter)
@@ -106,7 +86,7 @@ class CgSolver : public LinearSolver {
       if (auxiliary_.rows() != a->rows())
         throw std::logic_error("cg/bond_factor: no preconditioner matrix of the system's size was set");
       CholmodFactor factor;  // before cg, which points at it
-      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, FactorPreconditioner> cg;
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, CholmodPreconditioner> cg;
       SolveStats pst;
       auto t0 = Clock::now();
       auxiliary_.makeCompressed();

@@ -61,6 +61,11 @@ struct CholmodFactor::Impl {
     if (!l_ || c_.status < CHOLMOD_OK) throw NumericalError("cholmod: symbolic analysis failed (out of memory?)");
     st.analyze_seconds = seconds_since(t0);
     st.factor_flops = c_.fl;
+    numeric(m, singular_rcond, t0, st);
+  }
+
+  /// The numeric factorization of m into l_ (analysed) and its checks; factor_seconds from t0.
+  void numeric(cholmod_sparse& m, double singular_rcond, Clock::time_point t0, SolveStats& st) {
     cholmod_l_factorize(&m, l_, &c_);
     st.factor_seconds = seconds_since(t0);
     if (c_.status == CHOLMOD_NOT_POSDEF) {
@@ -99,6 +104,18 @@ struct CholmodFactor::Impl {
     st.factor_mib = static_cast<double>(c_.memory_usage) / (1024.0 * 1024.0);
   }
 
+  void refactor(const SparseMatrix& upper, double singular_rcond, SolveStats& st) {
+    if (!l_) throw std::logic_error("CholmodFactor::refactor before factor");
+    if (static_cast<std::size_t>(upper.rows()) != l_->n)
+      throw std::logic_error("CholmodFactor::refactor: the matrix has another size than the analysed one");
+    // A factorization that failed (not positive definite) left l_ simplicial; a supernodal
+    // refactorization needs the supernodal symbolic form back.
+    if (!l_->is_super) throw NumericalError("cholmod: no supernodal factor to refactor");
+    cholmod_sparse m = view(upper, 1);
+    st.analyze_seconds = 0;
+    numeric(m, singular_rcond, Clock::now(), st);
+  }
+
   /// x = A⁻¹ rhs with the factor.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
     cholmod_dense bd{};
@@ -126,6 +143,12 @@ CholmodFactor::~CholmodFactor() = default;
 void CholmodFactor::factor(const SparseMatrix& upper, const std::string& ordering, double singular_rcond, SolveStats& st) {
   impl_->factor(upper, ordering, singular_rcond, st);
 }
+
+void CholmodFactor::refactor(const SparseMatrix& upper, double singular_rcond, SolveStats& st) {
+  impl_->refactor(upper, singular_rcond, st);
+}
+
+bool CholmodFactor::analysed() const { return impl_->l_ != nullptr; }
 
 Eigen::VectorXd CholmodFactor::solve(const Eigen::VectorXd& rhs) const { return impl_->solve(rhs); }
 

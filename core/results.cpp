@@ -171,6 +171,80 @@ ModalResult modal_of(const json& j) {
   return m;
 }
 
+json fracture_json(const FractureResult& f) {
+  json steps = json::array();
+  for (const auto& s : f.steps)
+    steps.push_back({{"step", s.step},
+                     {"load_factor", s.load_factor},
+                     {"load", s.load},
+                     {"displacement", s.displacement},
+                     {"break_load", s.break_load},
+                     {"bonds_broken", s.bonds_broken},
+                     {"resolves", s.resolves},
+                     {"cg_iterations", s.cg_iterations},
+                     {"factorizations", s.factorizations},
+                     {"max_damage", s.max_damage},
+                     {"seconds", s.seconds}});
+  return {{"control", f.control},
+          {"break", {{"mode", f.break_mode}, {"fraction", f.batch_fraction}}},
+          {"reuse", f.reuse},
+          {"initiation", {{"load_factor", f.initiation_load_factor}, {"load", f.initiation_load}}},
+          {"peak", {{"load", f.peak_load}, {"load_factor", f.peak_load_factor}, {"displacement", f.peak_displacement}}},
+          {"bonds_broken", f.bonds_broken},
+          {"solves", f.solves},
+          {"factorizations", f.factorizations},
+          {"symbolic_analyses", f.symbolic_analyses},
+          {"cg_iterations", f.cg_iterations},
+          {"dissipated_energy", f.dissipated_energy},
+          {"stop", {{"reason", f.stop}, {"detail", f.stop_detail}}},
+          {"steps", steps}};
+}
+
+FractureResult fracture_of(const json& j) {
+  FractureResult f;
+  read(j, "control", f.control);
+  if (auto b = j.find("break"); b != j.end()) {
+    read(*b, "mode", f.break_mode);
+    read(*b, "fraction", f.batch_fraction);
+  }
+  read(j, "reuse", f.reuse);
+  if (auto i = j.find("initiation"); i != j.end()) {
+    read(*i, "load_factor", f.initiation_load_factor);
+    read(*i, "load", f.initiation_load);
+  }
+  if (auto p = j.find("peak"); p != j.end()) {
+    read(*p, "load", f.peak_load);
+    read(*p, "load_factor", f.peak_load_factor);
+    read(*p, "displacement", f.peak_displacement);
+  }
+  read(j, "bonds_broken", f.bonds_broken);
+  read(j, "solves", f.solves);
+  read(j, "factorizations", f.factorizations);
+  read(j, "symbolic_analyses", f.symbolic_analyses);
+  read(j, "cg_iterations", f.cg_iterations);
+  read(j, "dissipated_energy", f.dissipated_energy);
+  if (auto s = j.find("stop"); s != j.end()) {
+    read(*s, "reason", f.stop);
+    read(*s, "detail", f.stop_detail);
+  }
+  for (const auto& sj : j.value("steps", json::array())) {
+    FractureStep s;
+    read(sj, "step", s.step);
+    read(sj, "load_factor", s.load_factor);
+    read(sj, "load", s.load);
+    read(sj, "displacement", s.displacement);
+    read(sj, "break_load", s.break_load);
+    read(sj, "bonds_broken", s.bonds_broken);
+    read(sj, "resolves", s.resolves);
+    read(sj, "cg_iterations", s.cg_iterations);
+    read(sj, "factorizations", s.factorizations);
+    read(sj, "max_damage", s.max_damage);
+    read(sj, "seconds", s.seconds);
+    f.steps.push_back(s);
+  }
+  return f;
+}
+
 }  // namespace
 
 double Results::stage_seconds(const std::string& name) const {
@@ -216,6 +290,7 @@ void to_json(json& j, const Results& r) {
     j["couplings"].push_back(cj);
   }
   if (r.modal) j["modal"] = modal_json(*r.modal);
+  if (r.fracture) j["fracture"] = fracture_json(*r.fracture);
   j["files"] = r.files;
   j["warnings"] = r.warnings;
   j["stages_seconds"] = json::object();
@@ -267,6 +342,7 @@ void from_json(const json& j, Results& r) {
     r.couplings.push_back(std::move(c));
   }
   if (j.contains("modal")) r.modal = modal_of(j["modal"]);
+  if (j.contains("fracture")) r.fracture = fracture_of(j["fracture"]);
   read(j, "files", r.files);
   read(j, "warnings", r.warnings);
   // nlohmann orders object keys alphabetically; stages keep pipeline order where it is known.

@@ -99,6 +99,39 @@ struct ModalResult {
   std::vector<ModeResult> modes;
 };
 
+/// One load step of a quasi-static fracture analysis: the state once no bond is over its critical
+/// stretch at the step's load factor (or when the analysis stopped inside the step).
+struct FractureStep {
+  int step = 0;                ///< 1-based
+  double load_factor = 0;      ///< λ: the scene's loads (or the controlled displacement) times λ
+  double load = 0;             ///< load control: λ |F|; displacement control: the reaction (force)
+  double displacement = 0;     ///< displacement control: λ·value; load control: F·u / |F| (length)
+  double break_load = 0;       ///< the load at which the step's first bond reached s_c; 0 when none broke
+  std::size_t bonds_broken = 0;     ///< in this step
+  std::size_t resolves = 0;         ///< solves at this load factor after bonds broke
+  long cg_iterations = 0;           ///< CG iterations preconditioned by the last factor (this step)
+  std::size_t factorizations = 0;   ///< numeric factorizations (this step)
+  double max_damage = 0;            ///< largest particle damage φ at the end of the step
+  double seconds = 0;               ///< wall time of the step
+};
+
+/// A quasi-static fracture analysis' result (docs/fracture.md).
+struct FractureResult {
+  std::string control;           ///< "load" or "displacement"
+  std::string break_mode;        ///< "most_critical" or "batch"
+  double batch_fraction = 0;     ///< batch: bonds with s/s_c >= fraction · max break together
+  std::string reuse;             ///< how re-solves reuse the factor: "cg", "refactor" or "factor"
+  double initiation_load_factor = 0;  ///< λ at which the first bond of the intact body reaches s_c
+  double initiation_load = 0;         ///< the load (force) at that λ
+  double peak_load = 0, peak_load_factor = 0, peak_displacement = 0;  ///< the largest load carried
+  std::size_t bonds_broken = 0, solves = 0, factorizations = 0, symbolic_analyses = 0;
+  long cg_iterations = 0;
+  double dissipated_energy = 0;  ///< Σ over broken bonds of ½ k_b (s_c r)² (energy)
+  std::string stop;              ///< why the analysis ended: target, load_drop, separated, interface, max_solves
+  std::string stop_detail;       ///< the same in words
+  std::vector<FractureStep> steps;
+};
+
 /// Everything results.json holds.
 struct Results {
   int schema_version = kResultsSchemaVersion;
@@ -115,6 +148,7 @@ struct Results {
   std::map<std::string, ProbeResult> probes;
   std::vector<CouplingResult> couplings;
   std::optional<ModalResult> modal;
+  std::optional<FractureResult> fracture;
   std::vector<std::string> files, warnings;
   std::vector<std::pair<std::string, double>> stages_seconds;  ///< per stage in run order, then "total"
   double peak_rss_mib = 0;

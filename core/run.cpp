@@ -309,6 +309,10 @@ void Run::write() {
     r.files.clear();
     for (const auto& o : outputs_)
       for (auto& name : o->write(result_, options_.out_dir)) r.files.push_back(name);
+    for (const auto& [name, content] : extra_files_) {
+      write_file_atomic(options_.out_dir / name, content);
+      r.files.push_back(name);
+    }
     write_file_atomic(options_.out_dir / "scene.resolved.yaml", resolved_yaml(scene()));
     r.files.push_back("scene.resolved.yaml");
   }

@@ -67,6 +67,12 @@ class Run {
   /// "output": the scene's outputs, scene.resolved.yaml and results.json.
   void write();
 
+  /// Adds a constraint an analysis prescribes itself (a controlled displacement); call between
+  /// build() and constrain().
+  void add_constraint(std::shared_ptr<Constraint> constraint) { constraint_objects_.push_back(std::move(constraint)); }
+  /// A file the output stage writes (atomically) into the output folder and lists in results.json.
+  void add_file(std::string name, std::string content) { extra_files_.emplace_back(std::move(name), std::move(content)); }
+
   /// A timer for a stage of the analysis' own, or for more work in one of the stages above.
   StageTimer stage(const std::string& name) { return StageTimer(times_, name, options_.verbosity, progress_); }
   /// Records the statistics of the system an analysis solved itself (results.json's `solver`).
@@ -79,6 +85,8 @@ class Run {
   /// The couplings' multi-point constraints (constrain stage).
   const std::vector<MultiPointConstraint>& constraints() const { return mpcs_; }
   AssembledSystem& system() { return system_; }
+  /// Resultant of the scene's loads (constrain stage), force.
+  const Vec3& applied_force() const { return applied_; }
   LinearSolver& solver() { return *solver_; }
   const std::vector<LocatedProbe>& probes() const { return probes_; }
   RunResult& result() { return result_; }
@@ -105,6 +113,7 @@ class Run {
   std::vector<std::shared_ptr<Constraint>> constraint_objects_;
   std::vector<std::shared_ptr<Load>> loads_;
   std::vector<std::shared_ptr<Output>> outputs_;
+  std::vector<std::pair<std::string, std::string>> extra_files_;  ///< add_file: name, content
   std::shared_ptr<LinearSolver> solver_;
   std::vector<LocatedProbe> probes_;
   std::vector<MultiPointConstraint> mpcs_;

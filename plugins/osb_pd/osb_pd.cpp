@@ -92,6 +92,8 @@ struct OsbPdOptions {
   std::optional<std::array<double, 3>> origin;
   std::variant<BoxRegion, ExtrudedSectionRegion, SurfaceFileRegion> region;
   std::vector<CrackOptions> cracks;
+  std::optional<double> critical_stretch, fracture_energy;
+  std::vector<RegionOptions<Selected::particles>> no_fail;
   bool bond_based = false;  ///< bond_pd: no dilatation, ν = 1/4 (not a parameter)
   template <class F>
   void fields(F& f) {
@@ -126,6 +128,18 @@ struct OsbPdOptions {
     f("cracks", cracks,
       "pre-cracks: bonds whose segment crosses one are removed before anything else (a bond ending exactly on the "
       "crack surface is kept)");
+    f("critical_stretch", critical_stretch,
+      "bond failure: a bond breaks when its stretch reaches s_c (quasi_static_fracture; docs/fracture.md); absent "
+      "and no fracture_energy = bonds never break")
+        .positive();
+    f("fracture_energy", fracture_energy,
+      "bond failure: the fracture energy G_c, from which s_c = sqrt(4 G_c I4 / (15 μ I5)), I_k = ∫ ω r^k dr over the "
+      "horizon (docs/fracture.md); give it or critical_stretch, not both")
+        .with_unit("energy/length²")
+        .positive();
+    f("no_fail", no_fail,
+      "boxes whose particles keep every bond intact (near loads, supports and coupling interfaces); each must hold a "
+      "particle");
   }
 };
 /// `bond_pd`: the parameters of osb_pd; only the material's doc differs.
@@ -248,7 +262,27 @@ std::shared_ptr<PdBody> make_body(const OsbPdOptions& opt, const ParamSet& p, Bu
                            "): δ = " + std::to_string(o.horizon / dx) +
                            "·Δx < 2Δx: the family is so small that the lattice error of the moduli is tens of percent "
                            "(typical δ = 3Δx)");
+  if (opt.critical_stretch && opt.fracture_energy)
+    p.fail("fracture_energy", "give either 'critical_stretch' or 'fracture_energy', not both");
+  o.critical_stretch = opt.critical_stretch;
+  if (opt.fracture_energy) {
+    o.fracture_energy = opt.fracture_energy;
+    o.critical_stretch = pd::critical_stretch_from_fracture_energy(o.influence, o.horizon, mat.youngs_modulus() /
+                                                                   (2 * (1 + mat.poisson_ratio())), *opt.fracture_energy);
+  }
+  if (!opt.no_fail.empty() && !o.critical_stretch)
+    p.fail("no_fail", "'no_fail' needs a failure criterion: give 'critical_stretch' or 'fracture_energy'");
   ParticleGrid grid = make_grid(opt, p, ctx);
+  const auto& zones = p.objects("no_fail");
+  for (std::size_t z = 0; z < opt.no_fail.size(); ++z) {
+    const Region box = opt.no_fail[z].region();
+    bool any = false;
+    for (const Vec3& x : grid.positions) any = any || box.contains(x, 1e-9 * dx);
+    if (!any)
+      zones[z]->fail("", "no_fail box " + std::to_string(z) + " (" + opt.no_fail[z].text() +
+                             ") holds no particle of PD body '" + p.name + "'");
+    o.no_fail.push_back(box);
+  }
   try {
     return std::make_shared<PdBody>(p.name, std::move(grid), std::move(o));
   } catch (const pd::PdInputError& e) {

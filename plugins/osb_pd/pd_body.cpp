@@ -110,6 +110,111 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
   for (std::size_t i = 0; i < grid_.size(); ++i)
     for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
       if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
+  if (can_fail()) {
+    if (!(*opt_.critical_stretch > 0))
+      throw PdInputError("critical_stretch", who + ": the critical stretch must be positive");
+    if (opt_.affine_correction)
+      throw PdInputError("surface_correction",
+                         who + ": bond failure is not available with surface_correction: affine (a family that loses "
+                               "bonds may no longer resolve its least-squares strain); use none or energy");
+    const std::size_t n = grid_.size();
+    may_fail_.assign(n, 1);
+    near_protected_.assign(n, 0);
+    tied_.assign(n, 0);
+    broken_.assign(families_.bond_count(), 0);
+    bond_volume0_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
+        bond_volume0_[i] += families_.beta[k] * grid_.volumes[families_.neighbour[k]];
+    for (const Region& z : opt_.no_fail)
+      for (std::size_t p : particles_in(z, 1e-9 * dx)) may_fail_[p] = 0;
+  }
+}
+
+std::pair<std::size_t, std::size_t> PdBody::bond_ends(std::size_t bond) const {
+  return {pairs_[bond].first, families_.neighbour[pairs_[bond].second]};
+}
+
+void PdBody::bond_elements(std::size_t bond, std::vector<std::size_t>& elements) const {
+  if (opt_.bond_based) {
+    elements.assign(1, bond);
+    return;
+  }
+  const auto [i, j] = bond_ends(bond);
+  elements.assign({i, j});
+}
+
+void PdBody::protect_nodes(std::span<const std::size_t> nodes) {
+  if (!can_fail()) return;
+  for (std::size_t p : nodes) {
+    protected_count_ += tied_[p] ? 0 : 1;
+    tied_[p] = 1;
+    may_fail_[p] = 0;
+    near_protected_[p] = 1;
+    for (std::size_t k = families_.offset[p]; k < families_.offset[p + 1]; ++k) near_protected_[families_.neighbour[k]] = 1;
+  }
+}
+
+bool PdBody::near_protected(std::size_t bond) const {
+  if (!can_fail()) return false;
+  const auto [i, j] = bond_ends(bond);
+  return near_protected_[i] || near_protected_[j];
+}
+
+std::size_t PdBody::no_fail_particles() const {
+  std::size_t count = 0;
+  for (std::size_t z = 0; z < opt_.no_fail.size(); ++z) count += particles_in(opt_.no_fail[z], 1e-9 * grid_.spacing).size();
+  return count;
+}
+
+void PdBody::stretch_ratios(std::span<const double> u, std::vector<double>& ratio) const {
+  ratio.assign(pairs_.size(), 0.0);
+  if (!can_fail()) return;
+  const double sc = *opt_.critical_stretch;
+  const long np = static_cast<long>(pairs_.size());
+#pragma omp parallel for schedule(static)
+  for (long b = 0; b < np; ++b) {
+    const auto [i, k] = pairs_[static_cast<std::size_t>(b)];
+    const std::size_t j = families_.neighbour[k];
+    if (broken_[k] || !may_fail_[i] || !may_fail_[j]) continue;
+    const Vec3 xi = grid_.positions[j] - grid_.positions[i];
+    const double r = xi.norm();
+    double e = 0;
+    for (int a = 0; a < 3; ++a) e += xi[a] / r * (u[3 * j + a] - u[3 * i + a]);
+    ratio[static_cast<std::size_t>(b)] = e / (r * sc);
+  }
+}
+
+double PdBody::break_bonds(std::span<const std::size_t> bonds) {
+  if (!can_fail()) throw std::logic_error("break_bonds on a body without a failure criterion");
+  const double sc = *opt_.critical_stretch;
+  double energy = 0;
+  for (std::size_t b : bonds) {
+    const auto [i, k] = pairs_[b];
+    if (broken_[k]) continue;
+    const std::size_t j = families_.neighbour[k];
+    const double r = (grid_.positions[j] - grid_.positions[i]).norm();
+    energy += 0.5 * bond_pair_modulus(model_, i, k) * (sc * r) * (sc * r);
+    const std::size_t back = reverse_bond(families_, i, k);
+    broken_[k] = broken_[back] = 1;
+    families_.beta[k] = families_.beta[back] = 0;
+    ++broken_count_;
+  }
+  // Pieces the broken bonds cut loose are found by check_support.
+  component_ = bond_components(families_, components_, broken_);
+  return energy;
+}
+
+std::vector<double> PdBody::damage() const {
+  std::vector<double> phi(grid_.size(), 0.0);
+  if (!can_fail()) return phi;
+  for (std::size_t i = 0; i < grid_.size(); ++i) {
+    double intact = 0;
+    for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
+      intact += families_.beta[k] * grid_.volumes[families_.neighbour[k]];
+    phi[i] = bond_volume0_[i] > 0 ? 1.0 - intact / bond_volume0_[i] : 0.0;
+  }
+  return phi;
 }
 
 void PdBody::element_nodes(std::size_t e, std::vector<std::size_t>& nodes) const {
@@ -235,6 +340,15 @@ void PdBody::describe(nlohmann::json& out) const {
   else if (opt_.affine_correction)
     out["surface_correction"] = {{"type", "affine"}, {"particles_corrected", affine_particles_}};
   else out["surface_correction"] = {{"type", "none"}};
+  if (can_fail()) {
+    nlohmann::json& f = out["failure"];
+    f["critical_stretch"] = *opt_.critical_stretch;
+    if (opt_.fracture_energy) f["fracture_energy"] = *opt_.fracture_energy;
+    f["no_fail_boxes"] = opt_.no_fail.size();
+    f["no_fail_particles"] = no_fail_particles();
+    f["protected_particles"] = protected_count_;
+    f["bonds_broken"] = broken_count_;
+  }
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_state_fields(std::span<const double> u) const {
@@ -247,7 +361,10 @@ std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields
     fam[i] = double(families_.offset[i + 1] - families_.offset[i]);
     piece[i] = component_[i];
   }
-  return {{"family_size", fam}, {"weighted_volume", model_.m}, {"piece", piece}};
+  std::vector<std::pair<std::string, std::vector<double>>> out = {
+      {"family_size", fam}, {"weighted_volume", model_.m}, {"piece", piece}};
+  if (can_fail()) out.emplace_back("damage", damage());
+  return out;
 }
 
 void PdBody::check_support(const std::vector<bool>& held) const {

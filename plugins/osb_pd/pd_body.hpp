@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/body.hpp"
+#include "core/breakable_bonds.hpp"
 #include "core/error.hpp"
 #include "core/particle_set.hpp"
 #include "geometry/particle_grid.hpp"
@@ -27,6 +28,11 @@ struct PdOptions {
   bool affine_correction = false;   ///< affine-exact energy of incomplete families (pd::affine_correction)
   bool bond_based = false;          ///< bond-based PD (one element per bond pair, no dilatation)
   std::vector<Crack> cracks;        ///< bonds crossing these are removed before anything else
+  /// Critical stretch s_c of bond failure (dimensionless); absent = bonds never break. Derived from
+  /// fracture_energy by critical_stretch_from_fracture_energy when that is given instead.
+  std::optional<double> critical_stretch;
+  std::optional<double> fracture_energy;  ///< G_c (energy/length²) the critical stretch came from, if any
+  std::vector<Region> no_fail;            ///< bonds with an end in one of these boxes never break
 };
 
 /// An input problem found while building a PD body; `key` names the scene parameter to blame.
@@ -43,7 +49,7 @@ class PdInputError : public InputError {
 /// A PD body. Node p = particle p; element e = particle e's family ({e} ∪ family(e)) for OSB, the
 /// bond pair e for bond-based PD. basis_at and sample use the particle whose cell (the cube of edge
 /// Δx around it) contains the point: PD has no interpolation between particles.
-class PdBody : public Body, public ParticleSet {
+class PdBody : public Body, public ParticleSet, public BreakableBonds {
  public:
   /// Builds families, removes cut bonds, computes weighted volumes and corrections, and checks the
   /// result (no particle without bonds, bond directions spanning 3D). Throws PdInputError.
@@ -85,6 +91,22 @@ class PdBody : public Body, public ParticleSet {
   /// dilatation θ of every particle.
   std::vector<std::pair<std::string, std::vector<double>>> particle_state_fields(std::span<const double> u) const override;
 
+  // Bond failure (BreakableBonds, docs/fracture.md). A broken bond keeps its place in the families
+  // with β = 0, so the element nodes, and the stiffness's pattern, stay as they were.
+  bool can_fail() const override { return opt_.critical_stretch.has_value(); }
+  std::size_t bond_pair_count() const override { return pairs_.size(); }
+  std::pair<std::size_t, std::size_t> bond_ends(std::size_t bond) const override;
+  /// The bond pair itself (bond-based), or the families of its two ends (OSB).
+  void bond_elements(std::size_t bond, std::vector<std::size_t>& elements) const override;
+  void protect_nodes(std::span<const std::size_t> nodes) override;
+  bool near_protected(std::size_t bond) const override;
+  void stretch_ratios(std::span<const double> u, std::vector<double>& ratio) const override;
+  double break_bonds(std::span<const std::size_t> bonds) override;
+  std::size_t broken_bond_count() const override { return broken_count_; }
+  std::vector<double> damage() const override;
+  /// Particles whose bonds a no_fail box keeps intact.
+  std::size_t no_fail_particles() const;
+
   /// The kernels' view of this body (families, ω, m, correction factors).
   const Model& model() const { return model_; }
   /// Families after pre-cracks.
@@ -108,6 +130,12 @@ class PdBody : public Body, public ParticleSet {
   std::size_t bonds_cut_ = 0, components_ = 0;
   std::vector<std::uint32_t> component_;
   double search_seconds_ = 0;
+  // Failure state (sized only when can_fail()): per particle: bonds may break (not in a no-fail box,
+  // not protected), near a protected particle, protected (tied), initial bond volume Σ β V_j; per directed bond:
+  // broken.
+  std::vector<std::uint8_t> may_fail_, near_protected_, tied_, broken_;
+  std::vector<double> bond_volume0_;
+  std::size_t broken_count_ = 0, protected_count_ = 0;
   long long key(long i, long j, long k) const;
 };
 

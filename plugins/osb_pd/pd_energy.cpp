@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <numbers>
 
 #include "plugins/osb_pd/pd_bond_terms.hpp"
 
@@ -147,15 +148,43 @@ void family_stiffness(const Model& model, std::size_t i, Eigen::MatrixXd& ke) {
   ke.noalias() -= (vi * alpha) * (h * g.transpose() + g * h.transpose());
 }
 
+double bond_pair_modulus(const Model& model, std::size_t i, std::size_t k) {
+  const Families& f = *model.families;
+  const std::size_t j = f.neighbour[k];
+  const double gs = model.g_deviatoric.empty() ? 1.0 : model.g_deviatoric[k];
+  // Both families hold this bond with the same ω, β and G (all symmetric in i, j).
+  return model.omega[k] * gs * f.beta[k] * model.volume[i] * model.volume[j] * 15.0 * model.shear_modulus *
+         (1.0 / model.m[i] + 1.0 / model.m[j]);
+}
+
+double critical_stretch_from_fracture_energy(Influence influence, double delta, double shear_modulus,
+                                             double fracture_energy) {
+  // I_k = ∫₀^δ ω r^k dr in closed form: ω = 1 gives δ^(k+1)/(k+1), ω = δ/r gives δ^(k+1)/k, the
+  // Gaussian (δ^(k+1)/2) γ((k+1)/2, 1) with the lower incomplete gamma function at 1.
+  double i4 = 0, i5 = 0;
+  switch (influence) {
+    case Influence::one: i4 = 1.0 / 5, i5 = 1.0 / 6; break;
+    case Influence::inverse_distance: i4 = 1.0 / 4, i5 = 1.0 / 5; break;
+    case Influence::gaussian: {
+      const double e1 = std::exp(-1.0);
+      const double g_half = std::sqrt(std::numbers::pi) * std::erf(1.0);  // γ(1/2, 1)
+      const double g_3half = 0.5 * g_half - e1;                          // γ(3/2, 1) = ½γ(1/2, 1) − e⁻¹
+      const double g_5half = 1.5 * g_3half - e1;                         // γ(5/2, 1)
+      const double g_3 = 2.0 - 5.0 * e1;                                 // γ(3, 1) = 2 − 5/e
+      i4 = 0.5 * g_5half, i5 = 0.5 * g_3;
+      break;
+    }
+  }
+  // I₄/I₅ carries 1/δ (the δ^(k+1) factors above are left out of both).
+  return std::sqrt(4.0 * fracture_energy * i4 / (15.0 * shear_modulus * i5 * delta));
+}
+
 void bond_pair_stiffness(const Model& model, std::size_t i, std::size_t k, Eigen::Matrix<double, 6, 6>& ke) {
   const Families& f = *model.families;
   const std::size_t j = f.neighbour[k];
   const Vec3 xi = model.x[j] - model.x[i];
   const Vec3 n = xi.normalized();
-  const double gs = model.g_deviatoric.empty() ? 1.0 : model.g_deviatoric[k];
-  // Both families hold this bond with the same ω, β and G (all symmetric in i, j).
-  const double kb = model.omega[k] * gs * f.beta[k] * model.volume[i] * model.volume[j] * 15.0 * model.shear_modulus *
-                    (1.0 / model.m[i] + 1.0 / model.m[j]);
+  const double kb = bond_pair_modulus(model, i, k);
   const Eigen::Matrix3d nn = kb * (n * n.transpose());
   ke.block<3, 3>(0, 0) = nn;
   ke.block<3, 3>(3, 3) = nn;

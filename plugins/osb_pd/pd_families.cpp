@@ -181,7 +181,16 @@ std::size_t remove_cut_bonds(Families& f, std::span<const Vec3> x, std::span<con
   return removed / 2;
 }
 
-std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count) {
+std::size_t reverse_bond(const Families& f, std::size_t i, std::size_t k) {
+  const std::size_t j = f.neighbour[k];
+  const auto first = f.neighbour.begin() + static_cast<long>(f.offset[j]);
+  const auto last = f.neighbour.begin() + static_cast<long>(f.offset[j + 1]);
+  const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(i));
+  if (it == last || *it != i) throw std::logic_error("reverse_bond: the families are not symmetric");
+  return static_cast<std::size_t>(it - f.neighbour.begin());
+}
+
+std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count, std::span<const std::uint8_t> broken) {
   const std::size_t n = f.particle_count();
   constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> label(n, unset);
@@ -196,7 +205,7 @@ std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count
       const std::size_t i = stack.back();
       stack.pop_back();
       for (std::size_t k = f.offset[i]; k < f.offset[i + 1]; ++k)
-        if (label[f.neighbour[k]] == unset) {
+        if (label[f.neighbour[k]] == unset && (broken.empty() || !broken[k])) {
           label[f.neighbour[k]] = c;
           stack.push_back(f.neighbour[k]);
         }

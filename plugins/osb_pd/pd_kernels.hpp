@@ -29,7 +29,7 @@ double influence(Influence kind, double r, double delta);
 struct Families {
   std::vector<std::size_t> offset;  ///< size n + 1
   std::vector<std::uint32_t> neighbour;
-  std::vector<double> beta;  ///< partial-volume factor β_ij of each bond, in (0, 1]
+  std::vector<double> beta;  ///< partial-volume factor β_ij of each bond, in [0, 1]; 0 also once the bond broke
   std::size_t particle_count() const { return offset.empty() ? 0 : offset.size() - 1; }
   std::size_t bond_count() const { return neighbour.size(); }  ///< directed bonds (twice the pairs)
 };
@@ -153,6 +153,24 @@ struct CutForce {
 std::vector<CutForce> forces_across_plane(const Model& model, std::span<const double> u, int axis, double value);
 
 /// Connected components of the bond graph: label of each particle (0, 1, ...) and their count.
-std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count);
+/// `broken` (one flag per directed bond, empty = none) leaves broken bonds out.
+std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count,
+                                           std::span<const std::uint8_t> broken = {});
+
+/// Index of the bond j → i given the bond k of i pointing at j (families are sorted by neighbour).
+std::size_t reverse_bond(const Families& f, std::size_t i, std::size_t k);
+
+/// Stiffness k_b of the bond pair (i, j) along its direction: ω G^S β V_i V_j 15μ (1/m_i + 1/m_j)
+/// (force/length; bond_pair_stiffness is k_b [n; −n][n; −n]ᵀ). Its energy at extension e is ½ k_b e².
+double bond_pair_modulus(const Model& model, std::size_t i, std::size_t bond_index);
+
+/// Critical stretch s_c (dimensionless) for fracture energy G_c (energy/length²) of the bond energy
+/// ½ k_b e² in the continuum limit (docs/fracture.md): breaking every bond across a plane, each at
+/// s_c, releases G = π ∫₀^δ g(r) r³ dr per unit area with g = 15 μ ω(r) r² s²/m, m = 4π ∫₀^δ ω r⁴ dr, so
+///   s_c = sqrt(4 G_c I₄ / (15 μ I₅)),  I_k = ∫₀^δ ω(r) r^k dr;
+/// ω = 1: s_c = sqrt(8 G_c/(25 μ δ)); ω = δ/r: s_c = sqrt(G_c/(3 μ δ)), Silling & Askari (2005)'s
+/// sqrt(5 G_c/(9 κ δ)) at ν = 1/4.
+double critical_stretch_from_fracture_energy(Influence influence, double delta, double shear_modulus,
+                                             double fracture_energy);
 
 }  // namespace peribeam::pd

@@ -1,0 +1,52 @@
+#pragma once
+/// Repeated solves of an SPD system whose matrix only loses entries (bonds break): the CHOLMOD
+/// factor of an earlier matrix is kept and reused (docs/fracture.md, "Cost").
+#include <string>
+
+#include "core/cholmod_factor.hpp"
+#include "core/linear_solver.hpp"
+
+namespace peribeam::quasi_static_fracture {
+
+/// How a re-solve reuses the last factor.
+enum class Reuse {
+  cg,        ///< CG on the new matrix preconditioned by the last factor; numeric refactorization
+             ///< (symbolic analysis kept) when CG needs more than the iteration bound
+  refactor,  ///< numeric refactorization every solve, the symbolic analysis kept
+  factor,    ///< ordering, symbolic analysis and factorization every solve (the reference)
+};
+
+/// Solves A x = b (A: upper triangle, symmetric positive definite) for a sequence of matrices of one
+/// size and sparsity pattern, counting what each solve cost.
+class ReusingSolver {
+ public:
+  /// cg_bound: largest number of CG iterations before a refactorization; tolerance: CG's relative
+  /// residual.
+  ReusingSolver(Reuse reuse, long cg_bound, double tolerance);
+  /// x for A x = b; `guess` (empty or of b's size) starts CG. Throws SingularMatrixError when the
+  /// factorization meets a zero pivot.
+  Eigen::VectorXd solve(const SparseMatrix& a, const Eigen::VectorXd& b, const Eigen::VectorXd& guess);
+  /// Numeric factorizations so far (each symbolic analysis comes with one).
+  std::size_t factorizations() const { return factorizations_; }
+  /// Orderings and symbolic analyses so far.
+  std::size_t symbolic_analyses() const { return analyses_; }
+  /// CG iterations so far.
+  long cg_iterations() const { return cg_iterations_; }
+  /// Statistics of the last factorization and of the last solve (solver, residual, times).
+  const SolveStats& stats() const { return stats_; }
+
+ private:
+  /// True when a has the pattern of the analysed matrix.
+  bool same_pattern(const SparseMatrix& a) const;
+  Reuse reuse_;
+  long cg_bound_;
+  double tolerance_;
+  CholmodFactor factor_;
+  bool have_factor_ = false;
+  std::vector<SparseIndex> outer_, inner_;  // pattern of the analysed matrix
+  std::size_t factorizations_ = 0, analyses_ = 0;
+  long cg_iterations_ = 0;
+  SolveStats stats_;
+};
+
+}  // namespace peribeam::quasi_static_fracture
