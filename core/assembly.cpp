@@ -202,7 +202,8 @@ void SystemAssembler::update(const Body& body, std::span<const std::size_t> elem
   const std::size_t e0 = static_cast<std::size_t>(first - elem_body_.begin());
   const bool lift = dofs_.has_nonzero_fixed();
   const long ne = static_cast<long>(elements.size());
-#pragma omp parallel
+  // A few elements (a bond or two broke) are not worth waking the threads for.
+#pragma omp parallel if (ne > 64)
   {
     Eigen::MatrixXd ke;
 #pragma omp for schedule(dynamic, 4)

@@ -36,6 +36,8 @@ class BreakableBonds {
   /// Breaks the given intact bonds; returns the energy they held at the critical stretch,
   /// Σ ½ k_b (s_c r_b)² (energy; k_b the bond's stiffness, r_b its length).
   virtual double break_bonds(std::span<const std::size_t> bonds) = 0;
+  /// True once break_bonds broke the bond.
+  virtual bool is_broken(std::size_t bond) const = 0;
   /// Number of bonds broken so far by break_bonds.
   virtual std::size_t broken_bond_count() const = 0;
   /// Damage φ_i = 1 − (intact bond volume / initial bond volume) of every node, in [0, 1].

@@ -172,7 +172,7 @@ void PdBody::stretch_ratios(std::span<const double> u, std::vector<double>& rati
   if (!can_fail()) return;
   const double sc = *opt_.critical_stretch;
   const long np = static_cast<long>(pairs_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > 100000)
   for (long b = 0; b < np; ++b) {
     const auto [i, k] = pairs_[static_cast<std::size_t>(b)];
     const std::size_t j = families_.neighbour[k];

@@ -102,6 +102,7 @@ class PdBody : public Body, public ParticleSet, public BreakableBonds {
   bool near_protected(std::size_t bond) const override;
   void stretch_ratios(std::span<const double> u, std::vector<double>& ratio) const override;
   double break_bonds(std::span<const std::size_t> bonds) override;
+  bool is_broken(std::size_t bond) const override { return can_fail() && broken_[pairs_[bond].second]; }
   std::size_t broken_bond_count() const override { return broken_count_; }
   std::vector<double> damage() const override;
   /// Particles whose bonds a no_fail box keeps intact.

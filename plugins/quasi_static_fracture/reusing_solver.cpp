@@ -6,7 +6,38 @@
 
 #include "core/stage_timer.hpp"
 
+// OpenBLAS's thread control, when OpenBLAS is the BLAS the program runs with (weak: absent otherwise).
+extern "C" {
+void openblas_set_num_threads(int) __attribute__((weak));
+int openblas_get_num_threads() __attribute__((weak));
+}
+
 namespace peribeam::quasi_static_fracture {
+
+namespace {
+
+/// One BLAS thread while it lives. The triangular solves with one right-hand side that CG repeats
+/// are memory-bound small BLAS-2 calls per supernode; OpenBLAS's threads cost more than they gain
+/// there (on pd_sen_fracture.yaml with most_critical: 15.7 s with 2 threads, 4.7 s with one).
+class SingleBlasThread {
+ public:
+  SingleBlasThread() {
+    if (openblas_set_num_threads && openblas_get_num_threads) {
+      threads_ = openblas_get_num_threads();
+      openblas_set_num_threads(1);
+    }
+  }
+  ~SingleBlasThread() {
+    if (threads_ > 0) openblas_set_num_threads(threads_);
+  }
+  SingleBlasThread(const SingleBlasThread&) = delete;
+  SingleBlasThread& operator=(const SingleBlasThread&) = delete;
+
+ private:
+  int threads_ = 0;
+};
+
+}  // namespace
 
 ReusingSolver::ReusingSolver(Reuse reuse, long cg_bound, double tolerance)
     : reuse_(reuse), cg_bound_(cg_bound), tolerance_(tolerance) {}
@@ -26,7 +57,10 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
   stats_.unknowns = static_cast<std::size_t>(a.rows());
   stats_.matrix_nnz = static_cast<std::size_t>(a.nonZeros());
   stats_.iterations = 0;
-  if (have_factor_ && reuse_ == Reuse::cg && same_pattern(a)) {
+  // CG pays while it takes less time than a numeric refactorization: once the last CG solve took
+  // longer than the last refactorization (or than the numeric part of the first factorization),
+  // the factor is refreshed instead.
+  if (have_factor_ && reuse_ == Reuse::cg && same_pattern(a) && !(last_cg_seconds_ > numeric_seconds_)) {
     // The new matrix differs from the factored one by the broken bonds' terms only (a low-rank,
     // positive semi-definite change), so CG preconditioned by the old factor needs about as many
     // iterations as bonds broke since, and far fewer when they are few.
@@ -35,10 +69,12 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
     cg.setTolerance(tolerance_);
     cg.setMaxIterations(cg_bound_);
     cg.compute(a);
+    const SingleBlasThread one_thread;
     Eigen::VectorXd x;
     if (guess.size() == b.size()) x = cg.solveWithGuess(b, guess);
     else x = cg.solve(b);
     cg_iterations_ += cg.iterations();
+    last_cg_seconds_ = seconds_since(t0);
     if (cg.info() == Eigen::Success && x.allFinite()) {
       stats_.solver = "cg";
       stats_.iterations = cg.iterations();
@@ -59,8 +95,14 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
   }
   have_factor_ = true;
   ++factorizations_;
+  numeric_seconds_ = st.factor_seconds - st.analyze_seconds;
+  last_cg_seconds_ = 0;
   const auto t1 = std::chrono::steady_clock::now();
-  Eigen::VectorXd x = factor_.solve(b);
+  Eigen::VectorXd x;
+  {
+    const SingleBlasThread one_thread;
+    x = factor_.solve(b);
+  }
   stats_.analyze_seconds = st.analyze_seconds;
   stats_.factor_seconds = st.factor_seconds;
   stats_.factor_flops = st.factor_flops;
