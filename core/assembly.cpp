@@ -134,8 +134,7 @@ void SystemAssembler::fill(Eigen::VectorXd& rhs, bool show_progress) {
   progress.done();
 }
 
-void SystemAssembler::add_element(std::size_t e, const Eigen::MatrixXd& ke, double scale, Eigen::VectorXd& rhs,
-                                  bool lift) {
+void SystemAssembler::add_element(std::size_t e, const Eigen::MatrixXd& ke, double scale, Eigen::VectorXd& rhs, bool lift) {
   const SparseIndex* outer = k_.outerIndexPtr();
   const SparseIndex* inner = k_.innerIndexPtr();
   double* values = k_.valuePtr();
@@ -198,7 +197,8 @@ void SystemAssembler::add_element(std::size_t e, const Eigen::MatrixXd& ke, doub
 void SystemAssembler::update(const Body& body, std::span<const std::size_t> elements, double sign, Eigen::VectorXd& rhs) {
   if (op_ != AssembledOperator::stiffness) throw std::logic_error("SystemAssembler::update assembles the stiffness only");
   const auto first = std::find_if(elem_body_.begin(), elem_body_.end(), [&](const auto& eb) { return eb.first == &body; });
-  if (first == elem_body_.end()) throw std::logic_error("SystemAssembler::update: body '" + body.name() + "' has no elements");
+  if (first == elem_body_.end())
+    throw std::logic_error("SystemAssembler::update: body '" + body.name() + "' has no elements");
   const std::size_t e0 = static_cast<std::size_t>(first - elem_body_.begin());
   const bool lift = dofs_.has_nonzero_fixed();
   const long ne = static_cast<long>(elements.size());

@@ -102,25 +102,25 @@ struct ModalResult {
 /// One load step of a quasi-static fracture analysis: the state once no bond is over its critical
 /// stretch at the step's load factor (or when the analysis stopped inside the step).
 struct FractureStep {
-  int step = 0;                ///< 1-based
-  double load_factor = 0;      ///< λ: the scene's loads (or the controlled displacement) times λ
-  double load = 0;             ///< load control: λ |F|; displacement control: the reaction (force)
-  double displacement = 0;     ///< displacement control: λ·value; load control: F·u / |F| (length)
-  double break_load = 0;       ///< the load at which the step's first bond reached s_c; 0 when none broke
-  std::size_t bonds_broken = 0;     ///< in this step
-  std::size_t resolves = 0;         ///< solves at this load factor after bonds broke
-  long cg_iterations = 0;           ///< CG iterations preconditioned by the last factor (this step)
-  std::size_t factorizations = 0;   ///< numeric factorizations (this step)
-  double max_damage = 0;            ///< largest particle damage φ at the end of the step
-  double seconds = 0;               ///< wall time of the step
+  int step = 0;                    ///< 1-based
+  double load_factor = 0;          ///< λ: the scene's loads (or the controlled displacement) times λ
+  double load = 0;                 ///< load control: λ |F|; displacement control: the reaction (force)
+  double displacement = 0;         ///< displacement control: λ·value; load control: F·u / |F| (length)
+  double break_load = 0;           ///< the load at which the step's first bond reached s_c; 0 when none broke
+  std::size_t bonds_broken = 0;    ///< in this step
+  std::size_t resolves = 0;        ///< solves at this load factor after bonds broke
+  long cg_iterations = 0;          ///< CG iterations preconditioned by the last factor (this step)
+  std::size_t factorizations = 0;  ///< numeric factorizations (this step)
+  double max_damage = 0;           ///< largest particle damage φ at the end of the step
+  double seconds = 0;              ///< wall time of the step
 };
 
 /// A quasi-static fracture analysis' result (docs/fracture.md).
 struct FractureResult {
-  std::string control;           ///< "load" or "displacement"
-  std::string break_mode;        ///< "most_critical" or "batch"
-  double batch_fraction = 0;     ///< batch: bonds with s/s_c >= fraction · max break together
-  std::string reuse;             ///< how re-solves reuse the factor: "cg", "refactor" or "factor"
+  std::string control;                ///< "load" or "displacement"
+  std::string break_mode;             ///< "most_critical" or "batch"
+  double batch_fraction = 0;          ///< batch: bonds with s/s_c >= fraction · max break together
+  std::string reuse;                  ///< how re-solves reuse the factor: "cg", "refactor" or "factor"
   double initiation_load_factor = 0;  ///< λ at which the first bond of the intact body reaches s_c
   double initiation_load = 0;         ///< the load (force) at that λ
   double peak_load = 0, peak_load_factor = 0, peak_displacement = 0;  ///< the largest load carried

@@ -133,8 +133,9 @@ struct OsbPdOptions {
       "and no fracture_energy = bonds never break")
         .positive();
     f("fracture_energy", fracture_energy,
-      "bond failure: the fracture energy G_c, from which s_c = sqrt(4 G_c I4 / (15 μ I5)), I_k = ∫ ω r^k dr over the "
-      "horizon (docs/fracture.md); give it or critical_stretch, not both")
+      "bond failure: the fracture energy G_c; s_c is the stretch at which the bonds crossing a lattice plane hold G_c "
+      "per unit area (the lattice form of s_c = sqrt(4 G_c I4 / (15 μ I5)), I_k = ∫ ω r^k dr; docs/fracture.md); give it "
+      "or critical_stretch, not both")
         .with_unit("energy/length²")
         .positive();
     f("no_fail", no_fail,
@@ -267,8 +268,9 @@ std::shared_ptr<PdBody> make_body(const OsbPdOptions& opt, const ParamSet& p, Bu
   o.critical_stretch = opt.critical_stretch;
   if (opt.fracture_energy) {
     o.fracture_energy = opt.fracture_energy;
-    o.critical_stretch = pd::critical_stretch_from_fracture_energy(o.influence, o.horizon, mat.youngs_modulus() /
-                                                                   (2 * (1 + mat.poisson_ratio())), *opt.fracture_energy);
+    o.critical_stretch =
+        pd::lattice_critical_stretch(o.influence, o.horizon, dx, o.partial_volumes,
+                                     mat.youngs_modulus() / (2 * (1 + mat.poisson_ratio())), *opt.fracture_energy);
   }
   if (!opt.no_fail.empty() && !o.critical_stretch)
     p.fail("no_fail", "'no_fail' needs a failure criterion: give 'critical_stretch' or 'fracture_energy'");

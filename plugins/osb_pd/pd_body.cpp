@@ -115,8 +115,9 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
       throw PdInputError("critical_stretch", who + ": the critical stretch must be positive");
     if (opt_.affine_correction)
       throw PdInputError("surface_correction",
-                         who + ": bond failure is not available with surface_correction: affine (a family that loses "
-                               "bonds may no longer resolve its least-squares strain); use none or energy");
+                         who +
+                             ": bond failure is not available with surface_correction: affine (a family that loses "
+                             "bonds may no longer resolve its least-squares strain); use none or energy");
     const std::size_t n = grid_.size();
     may_fail_.assign(n, 1);
     near_protected_.assign(n, 0);
@@ -361,8 +362,9 @@ std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields
     fam[i] = double(families_.offset[i + 1] - families_.offset[i]);
     piece[i] = component_[i];
   }
-  std::vector<std::pair<std::string, std::vector<double>>> out = {
-      {"family_size", fam}, {"weighted_volume", model_.m}, {"piece", piece}};
+  std::vector<std::pair<std::string, std::vector<double>>> out = {{"family_size", fam},
+                                                                  {"weighted_volume", model_.m},
+                                                                  {"piece", piece}};
   if (can_fail()) out.emplace_back("damage", damage());
   return out;
 }

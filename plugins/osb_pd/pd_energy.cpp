@@ -168,15 +168,38 @@ double critical_stretch_from_fracture_energy(Influence influence, double delta, 
     case Influence::gaussian: {
       const double e1 = std::exp(-1.0);
       const double g_half = std::sqrt(std::numbers::pi) * std::erf(1.0);  // γ(1/2, 1)
-      const double g_3half = 0.5 * g_half - e1;                          // γ(3/2, 1) = ½γ(1/2, 1) − e⁻¹
-      const double g_5half = 1.5 * g_3half - e1;                         // γ(5/2, 1)
-      const double g_3 = 2.0 - 5.0 * e1;                                 // γ(3, 1) = 2 − 5/e
+      const double g_3half = 0.5 * g_half - e1;                           // γ(3/2, 1) = ½γ(1/2, 1) − e⁻¹
+      const double g_5half = 1.5 * g_3half - e1;                          // γ(5/2, 1)
+      const double g_3 = 2.0 - 5.0 * e1;                                  // γ(3, 1) = 2 − 5/e
       i4 = 0.5 * g_5half, i5 = 0.5 * g_3;
       break;
     }
   }
   // I₄/I₅ carries 1/δ (the δ^(k+1) factors above are left out of both).
   return std::sqrt(4.0 * fracture_energy * i4 / (15.0 * shear_modulus * i5 * delta));
+}
+
+double lattice_critical_stretch(Influence kind, double delta, double spacing, bool partial_volumes, double shear_modulus,
+                                double fracture_energy) {
+  const double reach = partial_volumes ? delta + 0.5 * spacing : delta;
+  const long n = static_cast<long>(std::ceil(reach / spacing));
+  const double v = spacing * spacing * spacing;
+  // The same membership test as find_families (relative tolerance 1e-9·Δx).
+  const double limit = reach + 1e-9 * spacing;
+  double m = 0, g = 0;  // weighted volume; Σ ξ_y ω β r² over ξ_y > 0
+  for (long a = -n; a <= n; ++a)
+    for (long b = -n; b <= n; ++b)
+      for (long c = -n; c <= n; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const double r = spacing * std::sqrt(double(a * a + b * b + c * c));
+        if (r > limit) continue;
+        const double wb = influence(kind, r, delta) * (partial_volumes ? detail::partial_volume(r, delta, spacing) : 1.0);
+        m += wb * r * r * v;
+        if (b > 0) g += spacing * double(b) * wb * r * r;
+      }
+  // G/s² = Σ (ξ_y/V) ½ (2·15μ ω β V²/m) r² = (15 μ V/m) Σ ξ_y ω β r².
+  const double g_per_s2 = 15.0 * shear_modulus * v / m * g;
+  return std::sqrt(fracture_energy / g_per_s2);
 }
 
 void bond_pair_stiffness(const Model& model, std::size_t i, std::size_t k, Eigen::Matrix<double, 6, 6>& ke) {

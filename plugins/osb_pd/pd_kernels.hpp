@@ -154,8 +154,7 @@ std::vector<CutForce> forces_across_plane(const Model& model, std::span<const do
 
 /// Connected components of the bond graph: label of each particle (0, 1, ...) and their count.
 /// `broken` (one flag per directed bond, empty = none) leaves broken bonds out.
-std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count,
-                                           std::span<const std::uint8_t> broken = {});
+std::vector<std::uint32_t> bond_components(const Families& f, std::size_t& count, std::span<const std::uint8_t> broken = {});
 
 /// Index of the bond j → i given the bond k of i pointing at j (families are sorted by neighbour).
 std::size_t reverse_bond(const Families& f, std::size_t i, std::size_t k);
@@ -172,5 +171,14 @@ double bond_pair_modulus(const Model& model, std::size_t i, std::size_t bond_ind
 /// sqrt(5 G_c/(9 κ δ)) at ν = 1/4.
 double critical_stretch_from_fracture_energy(Influence influence, double delta, double shear_modulus,
                                              double fracture_energy);
+
+/// The same relation on the body's own lattice (what `fracture_energy` uses, docs/fracture.md): in
+/// an unbounded cubic lattice of spacing Δx (volumes Δx³, the families of find_families), breaking
+/// every bond across a lattice plane at s_c releases per unit area
+///   G = Σ_{ξ in the family, ξ_y > 0} (ξ_y / Δx³) · ½ k_b r² s_c²,  k_b = 2 · 15 μ ω β Δx⁶ / m,
+/// m = Σ ω r² β Δx³ (every bond vector ξ = Δx·(a, b, c) within the horizon), so s_c = sqrt(G_c / (G/s_c²)).
+/// It tends to critical_stretch_from_fracture_energy as δ/Δx grows.
+double lattice_critical_stretch(Influence kind, double delta, double spacing, bool partial_volumes, double shear_modulus,
+                                double fracture_energy);
 
 }  // namespace peribeam::pd

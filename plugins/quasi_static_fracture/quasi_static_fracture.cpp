@@ -71,8 +71,7 @@ struct QuasiStaticFractureOptions {
     f("steps", steps, "load steps from λ = target/steps to λ = target").in_range(1.0, std::nullopt);
     f("target", target, "the last load factor λ").positive();
     f("break", breaking, "which bonds break per re-solve: {mode: most_critical | batch, fraction: 0.95}");
-    f("load_drop", load_drop,
-      "stop when the load has fallen to (1 − load_drop) times the peak (displacement control)")
+    f("load_drop", load_drop, "stop when the load has fallen to (1 − load_drop) times the peak (displacement control)")
         .in_range(0.0, 1.0, true, false);
     f("max_solves", max_solves, "stop after this many solves").in_range(1.0, std::nullopt);
     f.choice("reuse", reuse, {{"cg", Reuse::cg}, {"refactor", Reuse::refactor}, {"factor", Reuse::factor}},
@@ -133,8 +132,9 @@ class QuasiStaticFracture : public Analysis {
     for (const auto& b : res.bodies)
       if (auto* bb = dynamic_cast<BreakableBonds*>(b.get()); bb && bb->can_fail()) parts.push_back({b.get(), bb, {}, {}});
     if (parts.empty())
-      throw InputError(where_, "quasi_static_fracture: no body can break (give a PD body 'critical_stretch' or "
-                               "'fracture_energy')");
+      throw InputError(where_,
+                       "quasi_static_fracture: no body can break (give a PD body 'critical_stretch' or "
+                       "'fracture_energy')");
     const Body* controlled = nullptr;
     std::vector<std::size_t> controlled_dofs;
     if (o_.displacement) {
@@ -224,7 +224,8 @@ class QuasiStaticFracture : public Analysis {
         controlled->element_matrix(e, ke);
         Eigen::VectorXd ue(3 * static_cast<Eigen::Index>(nodes.size()));
         for (std::size_t a = 0; a < nodes.size(); ++a)
-          for (int c = 0; c < 3; ++c) ue[static_cast<Eigen::Index>(3 * a + c)] = ub[static_cast<Eigen::Index>(3 * nodes[a] + c)];
+          for (int c = 0; c < 3; ++c)
+            ue[static_cast<Eigen::Index>(3 * a + c)] = ub[static_cast<Eigen::Index>(3 * nodes[a] + c)];
         const Eigen::VectorXd fe = ke * ue;
         for (std::size_t a = 0; a < nodes.size(); ++a)
           for (int c = 0; c < 3; ++c) fd[3 * nodes[a] + c] += fe[static_cast<Eigen::Index>(3 * a + c)];
@@ -283,7 +284,8 @@ class QuasiStaticFracture : public Analysis {
       for (std::size_t g = 0; g < dofs.total_dofs(); ++g)
         if (dofs.equation(g) < 0) u_ref[static_cast<Eigen::Index>(g)] = dofs.fixed_value(g);
       for (std::size_t e = 0; e < n; ++e)
-        u_ref[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))] = u_free[static_cast<Eigen::Index>(e)];
+        u_ref[static_cast<Eigen::Index>(dofs.global_of_equation(static_cast<long>(e)))] =
+            u_free[static_cast<Eigen::Index>(e)];
       if (controlled) {
         load_ref = sign * reaction(res.body_values(*controlled, &u_ref));
         disp_ref = o_.displacement->value;
@@ -392,7 +394,8 @@ class QuasiStaticFracture : public Analysis {
       }
       fr.steps.push_back(st);
       if (run.progress() || run.verbosity() >= 2)
-        std::fprintf(stderr, "fracture step %d/%d: λ = %s, load %s, displacement %s, %zu bonds broken (%zu in all), %zu "
+        std::fprintf(stderr,
+                     "fracture step %d/%d: λ = %s, load %s, displacement %s, %zu bonds broken (%zu in all), %zu "
                      "re-solves, φ max %s\n",
                      step, o_.steps, fixed(lambda).c_str(), fixed(st.load).c_str(), fixed(st.displacement).c_str(),
                      st.bonds_broken, fr.bonds_broken, st.resolves, fixed(st.max_damage, 3).c_str());

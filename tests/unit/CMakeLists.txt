@@ -21,3 +21,6 @@ target_link_libraries(unit_bench PRIVATE peribeam_render)
 add_dependencies(unit_bench peribeam)
 peribeam_test(unit_modal unit modal/test_modal_input.cpp)
 peribeam_test(unit_common unit common/test_common.cpp)
+peribeam_test(unit_quasi_static_fracture unit quasi_static_fracture/test_bond_failure.cpp
+  quasi_static_fracture/test_fracture_input.cpp)
+target_link_libraries(unit_quasi_static_fracture PRIVATE peribeam_osb_pd)
