@@ -174,7 +174,8 @@ TEST(BondFailure, ElementUpdatesMatchAFreshAssembly) {
     fresh.fill(f_fresh);
     const SparseMatrix diff = updated.matrix() - fresh.matrix();
     double kmax = 0;
-    for (Eigen::Index c = 0; c < fresh.matrix().nonZeros(); ++c) kmax = std::max(kmax, std::abs(fresh.matrix().valuePtr()[c]));
+    for (Eigen::Index c = 0; c < fresh.matrix().nonZeros(); ++c)
+      kmax = std::max(kmax, std::abs(fresh.matrix().valuePtr()[c]));
     double dmax = 0;
     for (Eigen::Index c = 0; c < diff.nonZeros(); ++c) dmax = std::max(dmax, std::abs(diff.valuePtr()[c]));
     EXPECT_LT(dmax, 1e-12 * kmax) << (bond_based ? "bond_pd" : "osb_pd");

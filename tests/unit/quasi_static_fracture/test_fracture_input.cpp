@@ -61,7 +61,8 @@ TEST(FractureInput, DescribeListsTheParameters) {
     EXPECT_NE(a.out.find(key), std::string::npos) << key;
   const auto b = test::run_peribeam("describe osb_pd");
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  for (const char* key : {"critical_stretch", "fracture_energy", "no_fail"}) EXPECT_NE(b.out.find(key), std::string::npos) << key;
+  for (const char* key : {"critical_stretch", "fracture_energy", "no_fail"})
+    EXPECT_NE(b.out.find(key), std::string::npos) << key;
 }
 
 TEST(FractureInput, RunsAndWritesTheTable) {
@@ -78,8 +79,8 @@ TEST(FractureInput, BadInputIsLocated) {
   };
   const std::string plate = kPlate;
   const Case cases[] = {
-      {"zero critical stretch", replaced(plate, "critical_stretch: 0.01", "critical_stretch: 0"), "scene.yaml:6:29:",
-       "'critical_stretch' = 0 is out of range"},
+      {"zero critical stretch", replaced(plate, "critical_stretch: 0.01", "critical_stretch: 0"),
+       "scene.yaml:6:29:", "'critical_stretch' = 0 is out of range"},
       {"negative critical stretch", replaced(plate, "critical_stretch: 0.01", "critical_stretch: -0.01"),
        "scene.yaml:6:29:", "'critical_stretch' = -0.01 is out of range"},
       {"zero steps", replaced(plate, "steps: 4", "steps: 0"), "scene.yaml:13:10:", "'steps' = 0 is out of range"},
@@ -90,7 +91,8 @@ TEST(FractureInput, BadInputIsLocated) {
        "scene.yaml:7:47:", "no_fail box 2 (x = [20, 30]) holds no particle of PD body 'plate'"},
       {"both criteria", replaced(plate, "critical_stretch: 0.01", "critical_stretch: 0.01, fracture_energy: 1"),
        "scene.yaml:6:", "either 'critical_stretch' or 'fracture_energy'"},
-      {"no breakable body", replaced(replaced(plate, "critical_stretch: 0.01,", ""), "no_fail: [{y: [0, 2]}, {y: [6, 8]}]", ""),
+      {"no breakable body",
+       replaced(replaced(plate, "critical_stretch: 0.01,", ""), "no_fail: [{y: [0, 2]}, {y: [6, 8]}]", ""),
        "scene.yaml:11:", "no body can break"},
       {"break fraction out of range", replaced(plate, "steps: 4", "steps: 4\n  break: {mode: batch, fraction: 0}"),
        "scene.yaml:14:", "'fraction' = 0 is out of range"},

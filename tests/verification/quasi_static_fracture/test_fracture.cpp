@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "core/breakable_bonds.hpp"
 #include "plugins/osb_pd/pd_body.hpp"
@@ -28,7 +29,8 @@ RunResult run(const std::string& text_or_file, std::vector<Override> overrides, 
   Kernel k = test::make_kernel();
   overrides.push_back({"outputs", "[]"});
   auto dir = test::temp_dir("fracture");
-  std::filesystem::path file = is_file ? test::source_path(text_or_file) : test::write_text(dir / "scene.yaml", text_or_file);
+  std::filesystem::path file =
+      is_file ? test::source_path(text_or_file) : test::write_text(dir / "scene.yaml", text_or_file);
   auto scene = k.load(file, overrides);
   RunOptions o;
   o.out_dir = dir / "out";
@@ -38,7 +40,9 @@ RunResult run(const std::string& text_or_file, std::vector<Override> overrides, 
   return r;
 }
 
-RunResult sen(std::vector<Override> overrides) { return run("share/scenes/pd_sen_fracture.yaml", std::move(overrides), true); }
+RunResult sen(std::vector<Override> overrides) {
+  return run("share/scenes/pd_sen_fracture.yaml", std::move(overrides), true);
+}
 
 // A bond-based bar 8 × 16 × 8 (Δx = 1, δ = 3Δx, energy surface correction), gripped over y ∈ [0, 3]
 // and pulled along y over y ∈ [13, 16]; bonds may break only in y ∈ (4, 12).
@@ -66,9 +70,10 @@ TEST(Fracture, BarPulledApartDissipatesGcTimesArea) {
   const FractureResult& f = *r.results.fracture;
   const double gc = 1, area = 8 * 8;
   const double ratio = f.dissipated_energy / (gc * area);
-  std::printf("bar 8 × 8: dissipated %.4g, G_c A = %.4g, ratio %.4f; %zu bonds broken, %zu solves, %zu "
-              "factorizations, stop %s\n",
-              f.dissipated_energy, gc * area, ratio, f.bonds_broken, f.solves, f.factorizations, f.stop.c_str());
+  std::printf(
+      "bar 8 × 8: dissipated %.4g, G_c A = %.4g, ratio %.4f; %zu bonds broken, %zu solves, %zu "
+      "factorizations, stop %s\n",
+      f.dissipated_energy, gc * area, ratio, f.bonds_broken, f.solves, f.factorizations, f.stop.c_str());
   EXPECT_NEAR(ratio, 1.0, 0.10);
   // Pulled apart: the reaction fell (or a piece separated) before the target.
   EXPECT_TRUE(f.stop == "load_drop" || f.stop == "separated") << f.stop;
@@ -108,11 +113,11 @@ TEST(Fracture, SymmetricNotchGrowsStraight) {
       const auto [i, j] = bonds->bond_ends(b);
       crossing += (x[i][1] - 10) * (x[j][1] - 10) < 0;
     }
-  std::printf("SEN: %zu bonds broken (%zu across the notch plane), crack tip at x = %.3g; largest distance from the notch "
-              "plane of the most damaged particle of a column %.3g Δx, of the damage-weighted mean %.3g Δx; peak %.5g "
-              "(λ = %.5g), stop %s\n",
-              f.bonds_broken, crossing, tip, worst_peak / dx, worst_mean / dx, f.peak_load, f.peak_load_factor,
-              f.stop.c_str());
+  std::printf(
+      "SEN: %zu bonds broken (%zu across the notch plane), crack tip at x = %.3g; largest distance from the notch "
+      "plane of the most damaged particle of a column %.3g Δx, of the damage-weighted mean %.3g Δx; peak %.5g "
+      "(λ = %.5g), stop %s\n",
+      f.bonds_broken, crossing, tip, worst_peak / dx, worst_mean / dx, f.peak_load, f.peak_load_factor, f.stop.c_str());
   EXPECT_GT(tip, 12.0);  // the crack grew well past the notch tip at x = 5
   EXPECT_LE(worst_peak, dx);
   EXPECT_LE(worst_mean, dx);
@@ -123,10 +128,11 @@ TEST(Fracture, MostCriticalAndBatchGiveTheSamePeak) {
   const RunResult a = sen({{"analysis.break.mode", "most_critical"}, {"analysis.load_drop", "0.1"}});
   const RunResult b = sen({{"analysis.break.mode", "batch"}, {"analysis.load_drop", "0.1"}});
   const FractureResult &fa = *a.results.fracture, &fb = *b.results.fracture;
-  std::printf("most_critical: peak %.6g (%zu solves, %zu bonds); batch 0.95: peak %.6g (%zu solves, %zu bonds); "
-              "difference %.2f %%; initiation %.6g / %.6g\n",
-              fa.peak_load, fa.solves, fa.bonds_broken, fb.peak_load, fb.solves, fb.bonds_broken,
-              100 * (fb.peak_load / fa.peak_load - 1), fa.initiation_load, fb.initiation_load);
+  std::printf(
+      "most_critical: peak %.6g (%zu solves, %zu bonds); batch 0.95: peak %.6g (%zu solves, %zu bonds); "
+      "difference %.2f %%; initiation %.6g / %.6g\n",
+      fa.peak_load, fa.solves, fa.bonds_broken, fb.peak_load, fb.solves, fb.bonds_broken,
+      100 * (fb.peak_load / fa.peak_load - 1), fa.initiation_load, fb.initiation_load);
   EXPECT_NEAR(fb.peak_load / fa.peak_load, 1.0, 0.02);
   EXPECT_NEAR(fa.initiation_load, fb.initiation_load, 1e-9 * fa.initiation_load);
   // The initiation load is where the first step that breaks bonds started breaking them.
@@ -171,10 +177,77 @@ TEST(Fracture, ReactionEqualsTheForceThroughAPlane) {
   ASSERT_TRUE(body);
   const Eigen::VectorXd u = r.body_displacement(*body);
   double flux = 0;
-  for (const auto& c : pd::forces_across_plane(body->model(), std::span<const double>(u.data(), std::size_t(u.size())), 1, 14))
+  for (const auto& c :
+       pd::forces_across_plane(body->model(), std::span<const double>(u.data(), std::size_t(u.size())), 1, 14))
     flux += c.force[1];
   std::printf("reaction %.10g, force through y = 14: %.10g\n", f.steps.back().load, flux);
   // The bonds through the plane carry onto the part above it what the grip applies to it.
   EXPECT_NEAR(f.steps.back().load, flux, 1e-8 * std::abs(flux));
   EXPECT_GT(f.steps.back().load, 0.0);
+}
+
+namespace {
+
+// A CUF beam with a PD zone in y ∈ [40, 60], pulled along its axis (load control).
+const char* kCoupled = R"(materials:
+  al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
+sections:
+  sq: {type: rectangle, width: 4, height: 4, mesh: {element: L9, divisions: {x: 2, z: 2}}}
+bodies:
+  beam: {type: cuf_beam, section: sq, material: al, expansion: {type: taylor, order: 2},
+         axis: {from: 0, to: 100, elements: 10, element: B4},
+         remove: [{parts: [section], from: 40, to: 60}]}
+  block: {type: osb_pd, material: al, spacing: 1, horizon_factor: 3,
+          region: {type: box, min: [-2, 39.5, -2], max: [2, 60.5, 2]}, critical_stretch: 1e-5}
+couplings:
+  - {type: lagrange_multiplier, bodies: [beam, block]}
+constraints:
+  - {type: clamp, body: beam, at: {y: 0}}
+loads:
+  - {type: surface_traction, body: beam, y: 100, total_force: [0, 10, 0]}
+analysis: {type: quasi_static_fracture, steps: 20, target: 10, break: {mode: batch, fraction: 0.9}}
+)";
+
+}  // namespace
+
+TEST(Fracture, BondsOfParticlesTiedToTheBeamNeverBreak) {
+  for (bool guarded : {false, true}) {
+    std::string text = kCoupled;
+    if (guarded)
+      text.replace(text.find("critical_stretch: 1e-5}"), 23,
+                   "critical_stretch: 1e-5,\n          no_fail: [{y: [39, 44]}, {y: [56, 61]}]}");
+    const RunResult r = run(text, {}, false);
+    const FractureResult& f = *r.results.fracture;
+    const auto* bonds = dynamic_cast<const BreakableBonds*>(r.bodies[1].get());
+    ASSERT_TRUE(bonds);
+    std::set<std::size_t> tied;
+    for (const auto& c : r.couplings)
+      for (const auto& m : c->constraints()) {
+        if (m.slave.body == r.bodies[1].get()) tied.insert(m.slave.dof / 3);
+        for (const auto& [ref, w] : m.masters)
+          if (ref.body == r.bodies[1].get()) tied.insert(ref.dof / 3);
+      }
+    ASSERT_FALSE(tied.empty());
+    std::size_t broken = 0, near = 0;
+    for (std::size_t b = 0; b < bonds->bond_pair_count(); ++b) {
+      if (!bonds->is_broken(b)) continue;
+      ++broken;
+      const auto [i, j] = bonds->bond_ends(b);
+      EXPECT_FALSE(tied.count(i) || tied.count(j)) << b;
+      near += bonds->near_protected(b);
+    }
+    std::printf("%s: %zu tied particles, %zu bonds broken (%zu next to tied ones), stop %s\n",
+                guarded ? "no-fail boxes at the interfaces" : "no no-fail boxes", tied.size(), broken, near, f.stop.c_str());
+    EXPECT_GT(broken, 0u);
+    if (!guarded) {
+      // The crack started next to an interface: the zone is too small; said, and the end.
+      EXPECT_EQ(f.stop, "interface");
+      EXPECT_GT(near, 0u);
+      ASSERT_FALSE(r.results.warnings.empty());
+      EXPECT_NE(r.results.warnings.back().find("too small for this crack"), std::string::npos);
+    } else {
+      EXPECT_EQ(near, 0u);
+      EXPECT_NE(f.stop, "interface");
+    }
+  }
 }
