@@ -57,10 +57,7 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
   stats_.unknowns = static_cast<std::size_t>(a.rows());
   stats_.matrix_nnz = static_cast<std::size_t>(a.nonZeros());
   stats_.iterations = 0;
-  // CG pays while it takes less time than a numeric refactorization: once the last CG solve took
-  // longer than the last refactorization (or than the numeric part of the first factorization),
-  // the factor is refreshed instead.
-  if (have_factor_ && reuse_ == Reuse::cg && same_pattern(a) && !(last_cg_seconds_ > numeric_seconds_)) {
+  if (have_factor_ && reuse_ == Reuse::cg && same_pattern(a)) {
     // The new matrix differs from the factored one by the broken bonds' terms only (a low-rank,
     // positive semi-definite change), so CG preconditioned by the old factor needs about as many
     // iterations as bonds broke since, and far fewer when they are few.
@@ -74,7 +71,6 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
     if (guess.size() == b.size()) x = cg.solveWithGuess(b, guess);
     else x = cg.solve(b);
     cg_iterations_ += cg.iterations();
-    last_cg_seconds_ = seconds_since(t0);
     if (cg.info() == Eigen::Success && x.allFinite()) {
       stats_.solver = "cg";
       stats_.iterations = cg.iterations();
@@ -95,8 +91,6 @@ Eigen::VectorXd ReusingSolver::solve(const SparseMatrix& a, const Eigen::VectorX
   }
   have_factor_ = true;
   ++factorizations_;
-  numeric_seconds_ = st.factor_seconds - st.analyze_seconds;
-  last_cg_seconds_ = 0;
   const auto t1 = std::chrono::steady_clock::now();
   Eigen::VectorXd x;
   {

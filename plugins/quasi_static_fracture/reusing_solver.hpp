@@ -11,8 +11,7 @@ namespace peribeam::quasi_static_fracture {
 /// How a re-solve reuses the last factor.
 enum class Reuse {
   cg,        ///< CG on the new matrix preconditioned by the last factor; numeric refactorization
-             ///< (symbolic analysis kept) when CG needs more than the iteration bound or took longer
-             ///< than the last refactorization
+             ///< (symbolic analysis kept) when CG needs more than the iteration bound
   refactor,  ///< numeric refactorization every solve, the symbolic analysis kept
   factor,    ///< ordering, symbolic analysis and factorization every solve (the reference)
 };
@@ -47,8 +46,6 @@ class ReusingSolver {
   std::vector<SparseIndex> outer_, inner_;  // pattern of the analysed matrix
   std::size_t factorizations_ = 0, analyses_ = 0;
   long cg_iterations_ = 0;
-  double numeric_seconds_ = 0;  // the last numeric factorization
-  double last_cg_seconds_ = 0;  // the last CG solve since that factorization
   SolveStats stats_;
 };
 
