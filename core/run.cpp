@@ -113,7 +113,8 @@ void Run::constrain() {
     try {
       constraint_objects_[k]->apply(fixer);
     } catch (const InputError& e) {
-      if (!e.where().file.empty()) throw;
+      // Constraints an analysis added (add_constraint) follow the scene's; the analysis names them.
+      if (!e.where().file.empty() || k >= s.constraints.size()) throw;
       throw InputError(s.constraints[k].where, e.message());  // name the constraint that conflicts
     }
   }

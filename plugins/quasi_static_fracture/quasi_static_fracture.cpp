@@ -152,7 +152,12 @@ class QuasiStaticFracture : public Analysis {
     } else if (run.scene().loads.empty()) {
       throw InputError(where_, "quasi_static_fracture under load control needs loads (or give 'displacement')");
     }
-    run.constrain();
+    try {
+      run.constrain();
+    } catch (const InputError& e) {
+      if (!e.where().file.empty()) throw;
+      throw InputError(at_where_, "displacement control: " + e.message());  // the controlled dofs conflict
+    }
     protect_tied(run, parts);
     const Eigen::VectorXd f_loads = run.system().rhs;  // before assembly lifts the prescribed values
     run.assemble(false, false);

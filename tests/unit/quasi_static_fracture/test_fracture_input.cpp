@@ -1,8 +1,8 @@
 // Requirements: the quasi_static_fracture analysis and the PD failure parameters are described by
 // `peribeam describe`, validated like every scene entry, and bad input — a critical stretch <= 0,
 // steps <= 0, displacement control on a region without particles, a no-fail box outside the body,
-// both failure criteria at once, no breakable body — stops with one message naming file, line and
-// column, exit 2 and no output folder.
+// both failure criteria at once, no breakable body, controlled dofs that a constraint fixes — stops with one message naming
+// file, line and column, exit 2 and no output folder.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -94,6 +94,9 @@ TEST(FractureInput, BadInputIsLocated) {
       {"no breakable body",
        replaced(replaced(plate, "critical_stretch: 0.01,", ""), "no_fail: [{y: [0, 2]}, {y: [6, 8]}]", ""),
        "scene.yaml:11:", "no body can break"},
+      {"controlled dofs already fixed to another value",
+       replaced(plate, "at: {y: [7, 8]}, component", "at: {y: [0, 1]}, component"),
+       "scene.yaml:12:35:", "displacement control: constraints prescribe two different values"},
       {"break fraction out of range", replaced(plate, "steps: 4", "steps: 4\n  break: {mode: batch, fraction: 0}"),
        "scene.yaml:14:", "'fraction' = 0 is out of range"},
   };
