@@ -117,7 +117,8 @@ void Run::constrain() {
     try {
       constraint_objects_[k]->apply(fixer);
     } catch (const InputError& e) {
-      if (!e.where().file.empty()) throw;
+      // Constraints an analysis added (add_constraint) follow the scene's; the analysis names them.
+      if (!e.where().file.empty() || k >= s.constraints.size()) throw;
       throw InputError(s.constraints[k].where, e.message());  // name the constraint that conflicts
     }
   }
@@ -320,6 +321,10 @@ void Run::write() {
     r.files.clear();
     for (const auto& o : outputs_)
       for (auto& name : o->write(result_, options_.out_dir)) r.files.push_back(name);
+    for (const auto& [name, content] : extra_files_) {
+      write_file_atomic(options_.out_dir / name, content);
+      r.files.push_back(name);
+    }
     write_file_atomic(options_.out_dir / "scene.resolved.yaml", resolved_yaml(scene()));
     r.files.push_back("scene.resolved.yaml");
   }
