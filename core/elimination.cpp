@@ -119,14 +119,13 @@ std::vector<ConstraintRow> constraint_rows(const DofMap& dofs, const std::vector
   return rows;
 }
 
-Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows) : n_(n), red_(n, -1) {
-  std::vector<long> slave_row(n, -1);
+Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows) : n_(n), red_(n, -1), slave_of_(n, -1) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    slave_row[rows[i].slave] = static_cast<long>(i);
+    slave_of_[rows[i].slave] = static_cast<long>(i);
     slaves_.push_back(rows[i].slave);
   }
   for (std::size_t e = 0; e < n; ++e)
-    if (slave_row[e] < 0) {
+    if (slave_of_[e] < 0) {
       red_[e] = nr_++;
       retained_.push_back(static_cast<long>(e));
     }
@@ -140,6 +139,37 @@ Elimination::Elimination(std::size_t n, const std::vector<ConstraintRow>& rows) 
   w_ = SparseMatrix(ns, nr_);
   w_.setFromTriplets(tw.begin(), tw.end());
   wt_ = w_.transpose();
+
+  // What reduce() needs of W, which stays the same for every operator reduced (K, P, M, and K at
+  // every re-solve of a fracture analysis): the masters M, W by rows in M-local numbers, and the
+  // row blocks of the dense accumulation with the slaves that touch each.
+  std::vector<long> local(static_cast<std::size_t>(nr_), -1);
+  for (Eigen::Index c = 0; c < w_.outerSize(); ++c)
+    if (w_.outerIndexPtr()[c + 1] > w_.outerIndexPtr()[c]) {
+      local[static_cast<std::size_t>(c)] = static_cast<long>(masters_.size());
+      masters_.push_back(static_cast<long>(c));
+    }
+  const auto nm = static_cast<long>(masters_.size());
+  // W's rows (slave -> (M-local, w)); wt_ is W's transpose in column-major order, i.e. W by rows.
+  wrow_.assign(static_cast<std::size_t>(ns) + 1, 0);
+  wentry_.reserve(static_cast<std::size_t>(w_.nonZeros()));
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    for (SparseMatrix::InnerIterator it(wt_, s); it; ++it) wentry_.emplace_back(local[it.row()], it.value());
+    wrow_[static_cast<std::size_t>(s) + 1] = static_cast<SparseIndex>(wentry_.size());
+  }
+  const int threads = std::max(1, omp_get_max_threads());
+  constexpr double kBlockBytes = 128.0 * 1024 * 1024;
+  rows_per_block_ = std::max<long>(1, std::min<long>((nm + 2 * threads - 1) / (2 * threads),
+                                                     static_cast<long>(kBlockBytes / (8.0 * std::max<long>(nm, 1)))));
+  const long blocks = nm ? (nm + rows_per_block_ - 1) / rows_per_block_ : 0;
+  // The slaves whose rows of W name a master of each block.
+  block_slaves_.resize(static_cast<std::size_t>(blocks));
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    for (SparseIndex k = wrow_[s]; k < wrow_[s + 1]; ++k) {
+      auto& list = block_slaves_[wentry_[k].first / rows_per_block_];
+      if (list.empty() || list.back() != s) list.push_back(s);
+    }
+  }
 }
 
 SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
@@ -155,8 +185,6 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
   const SparseIndex* outer = a.outerIndexPtr();
   const SparseIndex* inner = a.innerIndexPtr();
   const double* val = a.valuePtr();
-  std::vector<long> slave_of(n_, -1);
-  for (std::size_t i = 0; i < slaves_.size(); ++i) slave_of[static_cast<std::size_t>(slaves_[i])] = static_cast<long>(i);
 
   // A_RR keeps its order (R is numbered in equation order), so its columns are copied as they are.
   SparseMatrix arr(nr_, nr_);
@@ -190,8 +218,8 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
     for (std::size_t j = 0; j < n_; ++j)
       for (SparseIndex k = outer[j]; k < outer[j + 1]; ++k) {
         const auto i = static_cast<std::size_t>(inner[k]);
-        if (slave_of[j] >= 0 && red_[i] >= 0) t.emplace_back(slave_of[j], red_[i], val[k]);
-        else if (red_[j] >= 0 && slave_of[i] >= 0) t.emplace_back(slave_of[i], red_[j], val[k]);
+        if (slave_of_[j] >= 0 && red_[i] >= 0) t.emplace_back(slave_of_[j], red_[i], val[k]);
+        else if (red_[j] >= 0 && slave_of_[i] >= 0) t.emplace_back(slave_of_[i], red_[j], val[k]);
       }
     SparseMatrix asr(ns, nr_);
     asr.setFromTriplets(t.begin(), t.end());
@@ -204,36 +232,8 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
   // one column of the stored upper triangle (no copy of A_SS, which holds most of a coupled
   // model's stiffness), and G is accumulated densely over the masters M (the retained unknowns
   // that some row of W names), in row blocks that the threads own.
-  std::vector<long> masters;  // M-local index -> retained index
-  std::vector<long> local(static_cast<std::size_t>(nr_), -1);
-  for (Eigen::Index c = 0; c < w_.outerSize(); ++c)
-    if (w_.outerIndexPtr()[c + 1] > w_.outerIndexPtr()[c]) {
-      local[static_cast<std::size_t>(c)] = static_cast<long>(masters.size());
-      masters.push_back(static_cast<long>(c));
-    }
-  const auto nm = static_cast<long>(masters.size());
-  // W's rows (slave -> (M-local, w)); wt_ is W's transpose in column-major order, i.e. W by rows.
-  std::vector<SparseIndex> wrow(static_cast<std::size_t>(ns) + 1, 0);
-  std::vector<std::pair<long, double>> wentry;
-  wentry.reserve(static_cast<std::size_t>(w_.nonZeros()));
-  for (Eigen::Index s = 0; s < ns; ++s) {
-    for (SparseMatrix::InnerIterator it(wt_, s); it; ++it) wentry.emplace_back(local[it.row()], it.value());
-    wrow[static_cast<std::size_t>(s) + 1] = static_cast<SparseIndex>(wentry.size());
-  }
-  const int threads = std::max(1, omp_get_max_threads());
-  constexpr double kBlockBytes = 128.0 * 1024 * 1024;
-  const long rows_per_block =
-      std::max<long>(1, std::min<long>((nm + 2 * threads - 1) / (2 * threads),
-                                       static_cast<long>(kBlockBytes / (8.0 * std::max<long>(nm, 1)))));
-  const long blocks = nm ? (nm + rows_per_block - 1) / rows_per_block : 0;
-  // The slaves whose rows of W name a master of each block.
-  std::vector<std::vector<long>> block_slaves(static_cast<std::size_t>(blocks));
-  for (Eigen::Index s = 0; s < ns; ++s) {
-    for (SparseIndex k = wrow[s]; k < wrow[s + 1]; ++k) {
-      auto& list = block_slaves[wentry[k].first / rows_per_block];
-      if (list.empty() || list.back() != s) list.push_back(s);
-    }
-  }
+  const auto nm = static_cast<long>(masters_.size());
+  const long blocks = static_cast<long>(block_slaves_.size());
   std::vector<std::vector<Triplet>> gt(static_cast<std::size_t>(blocks));
 #pragma omp parallel
   {
@@ -243,28 +243,28 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
     std::vector<double> g;
 #pragma omp for schedule(dynamic, 1)
     for (long b = 0; b < blocks; ++b) {
-      const long m0 = b * rows_per_block, m1 = std::min(nm, m0 + rows_per_block);
+      const long m0 = b * rows_per_block_, m1 = std::min(nm, m0 + rows_per_block_);
       g.assign(static_cast<std::size_t>((m1 - m0) * nm), 0.0);
-      for (const long s : block_slaves[b]) {
+      for (const long s : block_slaves_[b]) {
         const auto e = static_cast<std::size_t>(slaves_[s]);
         for (SparseIndex k = outer[e]; k < outer[e + 1]; ++k) {
-          const long t = slave_of[static_cast<std::size_t>(inner[k])];
+          const long t = slave_of_[static_cast<std::size_t>(inner[k])];
           if (t < 0) continue;
           const double v = static_cast<std::size_t>(inner[k]) == e ? 0.5 * val[k] : val[k];
-          for (SparseIndex q = wrow[t]; q < wrow[t + 1]; ++q) {
-            const long m = wentry[q].first;
+          for (SparseIndex q = wrow_[t]; q < wrow_[t + 1]; ++q) {
+            const long m = wentry_[q].first;
             if (!mark[m]) {
               mark[m] = 1;
               touched.push_back(m);
             }
-            z[m] += v * wentry[q].second;
+            z[m] += v * wentry_[q].second;
           }
         }
-        for (SparseIndex q = wrow[s]; q < wrow[s + 1]; ++q) {
-          const long m = wentry[q].first;
+        for (SparseIndex q = wrow_[s]; q < wrow_[s + 1]; ++q) {
+          const long m = wentry_[q].first;
           if (m < m0 || m >= m1) continue;
           double* row = g.data() + (m - m0) * nm;
-          const double w = wentry[q].second;
+          const double w = wentry_[q].second;
           for (const long c : touched) row[c] += w * z[c];
         }
         for (const long c : touched) {
@@ -279,7 +279,7 @@ SparseMatrix Elimination::reduce(const SparseMatrix& upper_in) const {
         for (long c = 0; c < nm; ++c) {
           const double v = g[(m - m0) * nm + c];
           if (v == 0) continue;
-          const long ra = masters[m], rb = masters[c];
+          const long ra = masters_[m], rb = masters_[c];
           out.emplace_back(std::min(ra, rb), std::max(ra, rb), ra == rb ? 2 * v : v);
         }
     }

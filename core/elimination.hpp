@@ -46,10 +46,16 @@ class Elimination {
   std::size_t n_;
   long nr_ = 0;
   std::vector<long> red_;       ///< equation -> retained index, or −1 for a slave
+  std::vector<long> slave_of_;  ///< equation -> constraint row, or −1 for a retained one
   std::vector<long> slaves_;    ///< slave equation of each row
   std::vector<long> retained_;  ///< retained index -> equation
   SparseMatrix w_, wt_;
   Eigen::VectorXd c_;
+  std::vector<long> masters_;                    ///< M-local index -> retained index
+  std::vector<SparseIndex> wrow_;                ///< W by rows: row s is wentry_[wrow_[s], wrow_[s + 1])
+  std::vector<std::pair<long, double>> wentry_;  ///< (M-local index, w)
+  long rows_per_block_ = 1;                      ///< rows of G per dense block
+  std::vector<std::vector<long>> block_slaves_;  ///< per block, the slaves whose rows of W touch it
 };
 
 }  // namespace peribeam
