@@ -8,6 +8,7 @@
 #include <vtkCellArray.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
 #include <vtkCutter.h>
@@ -140,11 +141,27 @@ vtkSmartPointer<vtkLookupTable> make_lut(Range r) {
   if (r[1] - r[0] <= 1e-300 + 1e-12 * std::abs(r[0]))
     r = {r[0] - 0.5 * std::max(1e-12, std::abs(r[0])), r[1] + 0.5 * std::max(1e-12, std::abs(r[0]))};
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high), as in the seed's figures
   lut->SetNumberOfTableValues(256);
+  if (r[0] < 0 && r[1] > 0) {
+    // A signed field: blue (negative) through white (zero) to red (positive), symmetric about zero
+    // so that the colour says the sign (VTK's diverging colour space, Moreland 2009).
+    const double m = std::max(-r[0], r[1]);
+    r = {-m, m};
+    auto ctf = vtkSmartPointer<vtkColorTransferFunction>::New();
+    ctf->SetColorSpaceToDiverging();
+    ctf->AddRGBPoint(0.0, 0.0, 0.0, 1.0);
+    ctf->AddRGBPoint(1.0, 1.0, 0.0, 0.0);
+    for (int k = 0; k < 256; ++k) {
+      double c[3];
+      ctf->GetColor(k / 255.0, c);
+      lut->SetTableValue(k, c[0], c[1], c[2], 1.0);
+    }
+  } else {
+    lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high), as in the seed's figures
+    lut->Build();
+  }
   lut->SetRange(r[0], r[1]);
   lut->SetNanColor(0.6, 0.6, 0.6, 1.0);
-  lut->Build();
   return lut;
 }
 

@@ -160,6 +160,23 @@ TEST(Figures, EveryKindRendersContentAtTheRequestedSize) {
   EXPECT_GT(content_share(l), 0.01);
 }
 
+/// True when the image has pixels of the rainbow map's green middle.
+bool has_green(const PngImage& img) {
+  for (const auto& p : img.pixels)
+    if (p[1] > 200 && p[0] < 60 && p[2] < 60) return true;
+  return false;
+}
+
+TEST(Figures, SignedFieldsGetADivergingMap) {
+  // σ_yy of the bent beam changes sign over the section: blue-white-red, no rainbow green; u_z of
+  // the cantilever has one sign: the rainbow, green included.
+  const SceneRun r = run_scene("fig_diverging", kBeam);
+  const PngImage s = read_png(r.dir / "section_stress_yy_y20.png");
+  EXPECT_TRUE(spans_colour_map(s));
+  EXPECT_FALSE(has_green(s));
+  EXPECT_TRUE(has_green(read_png(r.dir / "deformed_u_z.png")));
+}
+
 TEST(Figures, DeformedDiffersFromUndeformed) {
   std::vector<FigureBody> bodies(1);
   bodies[0].name = "cube";
