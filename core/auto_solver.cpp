@@ -1,5 +1,6 @@
-// `solver: auto`: a LinearSolver that becomes cholmod or bond-factor CG once the scene's bodies are
+// `solver: auto`: a LinearSolver that becomes cholmod, bond-factor CG or petsc matrix-free once the scene's bodies are
 // known (choose_solver), and then forwards every call to the solver it chose.
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/linear_solver.hpp"
@@ -12,10 +13,16 @@ class AutoSolver : public LinearSolver {
  public:
   explicit AutoSolver(double tolerance) { set_tolerance(tolerance); }
 
-  void fit_to(std::span<const BodySize> bodies, std::size_t couplings) override {
-    choice_ = choose_solver(bodies, couplings);
+  void fit_to(std::span<const BodySize> bodies, const SceneFit& fit) override {
+    choice_ = choose_solver(bodies, fit.couplings, fit.operator_solve);
     if (choice_.type == "cg") {
       inner_ = make_cg_solver(choice_.preconditioner, tolerance(), 0);
+    } else if (choice_.type == "petsc") {
+      if (!fit.make) throw std::logic_error("solver auto chose petsc but cannot make solvers of modules");
+      char entry[128];
+      std::snprintf(entry, sizeof entry, "{type: petsc, matrix_free: true, tolerance: %.17g}", tolerance());
+      inner_ = fit.make(entry);
+      inner_->fit_to(bodies, fit);
     } else {
       inner_ = make_cholmod_solver();
       inner_->set_tolerance(tolerance());
@@ -33,6 +40,11 @@ class AutoSolver : public LinearSolver {
   SolverSettings settings() const override { return chosen().settings(); }
   bool wants_auxiliary() const override { return chosen().wants_auxiliary(); }
   void set_auxiliary(SparseMatrix&& p) override { chosen().set_auxiliary(std::move(p)); }
+  bool matrix_free() const override { return chosen().matrix_free(); }
+  SolveStats solve_operator(const LinearOperator& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    return chosen().solve_operator(a, b, x);
+  }
+  void set_coordinates(std::vector<double> xyz) override { chosen().set_coordinates(std::move(xyz)); }
   std::string kind() const override { return chosen().kind(); }
 
  private:
@@ -41,7 +53,7 @@ class AutoSolver : public LinearSolver {
     return *inner_;
   }
   SolverChoice choice_;
-  std::unique_ptr<LinearSolver> inner_;
+  std::shared_ptr<LinearSolver> inner_;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "core/cholmod_factor.hpp"
 #include "core/linear_solver.hpp"
+#include "core/single_blas_thread.hpp"
 #include "core/solver_checks.hpp"
 #include "core/stage_timer.hpp"
 
@@ -50,6 +51,8 @@ class CgSolver : public LinearSolver {
     if (cg.info() != Eigen::Success)
       throw NumericalError("cg: the preconditioner could not be built (indefinite or singular matrix?)");
     auto t1 = Clock::now();
+    // The iterations' BLAS calls are the factor's triangular solves with one right-hand side.
+    const SingleBlasThread one_thread;
     x = cg.solve(b);
     st.iterations = cg.iterations();
     // A residual stalled on its round-off floor is no failure (see check_accuracy).

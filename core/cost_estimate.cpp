@@ -18,6 +18,7 @@ constexpr double kProcessMib = 14;          // the binary and its libraries: 11-
 constexpr double kGmshMib = 48;             // the gmsh module (any section)
 constexpr double kVtkMib = 24;              // the VTK module (vtu files)
 constexpr double kRenderMib = 150;          // offscreen rendering (figures)
+constexpr double kPetscMib = 34;            // the PETSc module with Open MPI (33 MiB measured on a 384-particle block)
 constexpr double kMatrixBytes = 18;         // per stored nonzero: value and 64-bit row index, plus the pattern's build
 constexpr double kFactorBytes = 13;         // per factor nonzero: CHOLMOD's supernodal values with padding and indices
 constexpr double kVectorsBytes = 8 * 8;     // per unknown: the right-hand side, solution and CG's vectors
@@ -98,7 +99,7 @@ CostEstimate estimate_cost(const Scene& scene, const Registry& registry, BuildCo
     // Modal and fracture analyses factor with CHOLMOD themselves (docs/modal.md, docs/fracture.md).
     e.solver = {"cholmod", "", "the " + scene.analysis.type + " analysis factors K with CHOLMOD itself"};
   } else if (type == "auto") {
-    e.solver = choose_solver(sizes, e.couplings);
+    e.solver = choose_solver(sizes, e.couplings, /*operator_solve=*/true);
   } else if (type == "cg") {
     const std::string pre = scene.solver.has("preconditioner") ? scene.solver.string("preconditioner") : "jacobi";
     e.solver = {"cg", pre, "named by the scene"};
@@ -127,12 +128,14 @@ void predict(CostEstimate& e) {
   e.alternatives.clear();
   // petsc: no factor; PETSc's copy of the preconditioner's matrix and its AMG hierarchy. Matrix-free
   // keeps no K (common_mib less K) but the bond arrays and P (docs/scale_out.md, memory per particle).
-  if (chosen == "petsc stiffness") e.alternatives.push_back({chosen, e.common_mib + kPetscBytes * e.stiffness_nnz / kMiB});
+  if (chosen == "petsc stiffness")
+    e.alternatives.push_back({chosen, e.common_mib + kPetscMib + kPetscBytes * e.stiffness_nnz / kMiB});
   if (chosen == "petsc bond")
-    e.alternatives.push_back({chosen, e.common_mib + (kMatrixBytes + kPetscBytes) * e.preconditioner_nnz / kMiB});
+    e.alternatives.push_back(
+        {chosen, e.common_mib + kPetscMib + (kMatrixBytes + kPetscBytes) * e.preconditioner_nnz / kMiB});
   if (chosen == "petsc matrix_free")
     e.alternatives.push_back(
-        {chosen, e.common_mib - kMatrixBytes * e.stiffness_nnz / kMiB +
+        {chosen, e.common_mib + kPetscMib - kMatrixBytes * e.stiffness_nnz / kMiB +
                      (kBondApplyBytes * e.bonds + (kMatrixBytes + kPetscBytes) * e.preconditioner_nnz) / kMiB});
   // UMFPACK's LU keeps both triangles; ichol's factor is about K's size.
   if (chosen == "umfpack")

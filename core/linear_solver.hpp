@@ -1,5 +1,6 @@
 #pragma once
 /// One interface for the sparse linear solvers: CHOLMOD (SPD), UMFPACK (general / saddle point), CG.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,17 @@
 #include "core/types.hpp"
 
 namespace peribeam {
+
+class LinearSolver;
+
+/// What fit_to learns of the scene besides its bodies' sizes.
+struct SceneFit {
+  std::size_t couplings = 0;    ///< couplings tying bodies together
+  bool operator_solve = false;  ///< the analysis can solve with K applied instead of assembled (matrix_free)
+  /// Makes a registered solver from its scene entry's text ("{type: petsc, matrix_free: true}"),
+  /// defaults filled in: how `auto` reaches solvers that live in modules.
+  std::function<std::shared_ptr<LinearSolver>(const std::string& entry)> make;
+};
 
 /// What a solve cost and how good it is.
 struct SolveStats {
@@ -88,7 +100,7 @@ class LinearSolver : public SceneObject {
   virtual std::string kind() const = 0;
   /// Called once the bodies and couplings exist, before constraint_method(): a solver that adapts to
   /// the scene (`auto`) chooses here. Default: nothing to choose.
-  virtual void fit_to(std::span<const BodySize> bodies, std::size_t couplings) {}
+  virtual void fit_to(std::span<const BodySize> bodies, const SceneFit& fit) {}
   /// The choice fit_to made for `auto`; nullptr for a solver the scene named itself.
   virtual const SolverChoice* choice() const { return nullptr; }
 
@@ -101,7 +113,8 @@ class LinearSolver : public SceneObject {
 std::unique_ptr<LinearSolver> make_cholmod_solver(const std::string& ordering = "auto");
 /// UMFPACK LU (any nonsingular matrix); couplings enforced by `method`.
 std::unique_ptr<LinearSolver> make_umfpack_solver(ConstraintMethod method = ConstraintMethod::saddle_point);
-/// `auto`: cholmod or cg with bond_factor, chosen by choose_solver (core/solver_choice.hpp) in fit_to;
+/// `auto`: cholmod, cg with bond_factor or petsc matrix-free, chosen by choose_solver
+/// (core/solver_choice.hpp) in fit_to;
 /// `tolerance` as for the chosen solver.
 std::unique_ptr<LinearSolver> make_auto_solver(double tolerance);
 /// Conjugate gradients preconditioned by Jacobi ("jacobi"), incomplete Cholesky ("ichol") or the

@@ -71,7 +71,7 @@ void Run::warn(const std::string& message) {
   ctx_.warnings.push_back(message);
 }
 
-void Run::build() {
+void Run::build(bool operator_solve) {
   const Scene& s = scene();
   {
     StageTimer t = stage("geometry");
@@ -92,7 +92,10 @@ void Run::build() {
     std::vector<BodySize> sizes;
     for (const auto& b : result_.bodies)
       sizes.push_back({b->dof_count(), dynamic_cast<const ParticleSet*>(b.get()) != nullptr});
-    solver_->fit_to(sizes, result_.couplings.size());
+    SceneFit fit{result_.couplings.size(), operator_solve, [this](const std::string& entry) {
+                   return factory_.make<LinearSolver>(Kind::solver, parse_entry(entry, Kind::solver, "solver auto", registry_));
+                 }};
+    solver_->fit_to(sizes, fit);
     if (const SolverChoice* c = solver_->choice(); c && options_.verbosity >= 2)
       std::fprintf(stderr, "solver auto: %s%s (%s)\n", c->type.c_str(),
                    c->preconditioner.empty() ? "" : (" with " + c->preconditioner).c_str(), c->reason.c_str());

@@ -50,8 +50,10 @@ class Run {
 
   // The stages, in the order analyses call them.
   /// "geometry": materials and sections; "build": bodies, couplings, constraints, loads, outputs,
-  /// the solver; probes located (a misplaced probe fails before any heavy work).
-  void build();
+  /// the solver; probes located (a misplaced probe fails before any heavy work). `operator_solve`:
+  /// the analysis can solve with K applied (assemble_matrix_free), so `auto` may choose a
+  /// matrix-free solver.
+  void build(bool operator_solve = false);
   /// "estimate" (inside build, after the geometry): the cost estimate into results.json; InputError
   /// when its peak memory exceeds the memory available, unless RunOptions::force. constrain()
   /// refines it once the couplings' tied dofs are known, and checks again.

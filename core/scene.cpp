@@ -205,6 +205,11 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
   return build_scene(root, file, overrides, registry);
 }
 
+ParamSet parse_entry(const std::string& text, Kind kind, const std::string& origin, const Registry& registry) {
+  SceneValidator v(origin, registry);
+  return v.entry(YAML::Load(text), kind, "", origin);
+}
+
 Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides, const Registry& registry) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("cannot open scene file '" + file.string() + "'");

@@ -46,6 +46,9 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<Override>&
 /// The same from text; `file` only names it in messages (tests, stdin).
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
                   const Registry& registry);
+/// One entry of `kind` from YAML text (a flow map such as "{type: petsc, matrix_free: true}"),
+/// validated with every default filled in; messages name `origin`. For entries a run makes itself.
+ParamSet parse_entry(const std::string& text, Kind kind, const std::string& origin, const Registry& registry);
 /// Parses "path=value" (as given to --set). Throws InputError when there is no '='.
 Override parse_override(const std::string& arg);
 /// The scene with every default filled in, as YAML that load_scene accepts again.

@@ -4,7 +4,7 @@
 
 namespace peribeam {
 
-SolverChoice choose_solver(std::span<const BodySize> bodies, std::size_t couplings) {
+SolverChoice choose_solver(std::span<const BodySize> bodies, std::size_t couplings, bool operator_solve) {
   std::size_t all = 0, pd = 0;
   for (const BodySize& b : bodies) {
     all += b.unknowns;
@@ -19,6 +19,11 @@ SolverChoice choose_solver(std::span<const BodySize> bodies, std::size_t couplin
                 ") and the reduced system is solved directly after elimination"};
   if (2 * pd < all)
     return {"cholmod", "", std::string("PD bodies hold only ") + share + ": the stiffness is mostly beam-like"};
+  if (operator_solve)
+    return {"petsc", "matrix_free",
+            std::string("PD bodies hold ") + share +
+                ": applying K from the bond lists, with CG and GAMG on their bond part, is faster and leaner than "
+                "forming K"};
   return {"cg", "bond_factor",
           std::string("PD bodies hold ") + share +
               ": CG preconditioned by the factor of their bond part (range δ instead of 2δ) is faster and leaner than "

@@ -17,7 +17,7 @@ struct LinearStaticOptions {
 class LinearStatic : public Analysis {
  public:
   void run(Run& run) const override {
-    run.build();
+    run.build(/*operator_solve=*/true);
     run.constrain();
     // A matrix-free solver applies K from the bodies' kernels: only f (and P) are assembled.
     if (run.solver().matrix_free()) run.assemble_matrix_free(run.preconditioner_applies());

@@ -48,6 +48,10 @@ void ensure_initialized() {
     PetscBool already = PETSC_FALSE;
     PetscInitialized(&already);
     if (already) return;
+    // A process that mpirun did not start becomes an MPI singleton. Open MPI would then spawn an
+    // orted daemon for it (≈ 0.7 s here); isolated, it needs none and loses only MPI_Comm_spawn.
+    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMIX_RANK"))
+      setenv("OMPI_MCA_ess_singleton_isolated", "1", /*overwrite=*/0);
     static char arg0[] = "peribeam", arg1[] = "-no_signal_handler";
     static char* args[] = {arg0, arg1, nullptr};
     int argc = 2;
@@ -69,13 +73,27 @@ std::vector<std::string> option_names(const std::string& options) {
 }
 
 /// The option database holds exactly the scene's options (and the defaults below) for one solve.
-void load_options(const std::string& pc, const std::string& options) {
+/// `on_bond`: the preconditioner is built from the assembled bond part P while A is applied
+/// matrix-free.
+void load_options(const std::string& pc, const std::string& options, bool on_bond) {
   PB_CALL(PetscOptionsClear(nullptr));
   PB_CALL(PetscOptionsInsertString(nullptr, options.c_str()));
-  PetscBool has = PETSC_FALSE;
+  auto set_default = [](const char* name, const char* value) {
+    PetscBool has = PETSC_FALSE;
+    PB_CALL(PetscOptionsHasName(nullptr, nullptr, name, &has));
+    if (!has) PB_CALL(PetscOptionsSetValue(nullptr, name, value));
+  };
   // Block Jacobi and ASM default to incomplete Cholesky on their blocks (SPD systems).
-  PB_CALL(PetscOptionsHasName(nullptr, nullptr, "-sub_pc_type", &has));
-  if ((pc == "bjacobi" || pc == "asm") && !has) PB_CALL(PetscOptionsSetValue(nullptr, "-sub_pc_type", "icc"));
+  if (pc == "bjacobi" || pc == "asm") set_default("-sub_pc_type", "icc");
+  if (on_bond) {
+    // PCMG smooths its finest level with Amat by default, here the matrix-free operator: four
+    // applies of K per V-cycle besides CG's one. Smoothing with P instead keeps one apply per
+    // iteration at about the same iteration count (docs/scale_out.md, "Preconditioner defaults").
+    set_default("-pc_use_amat", "false");
+    // GAMG's graph keeps every coupling by default; on the bond part of a PD body dropping those
+    // below 2 % of the diagonal gives coarser levels and fewer iterations (same page).
+    if (pc == "gamg") set_default("-pc_gamg_threshold", "0.02");
+  }
 }
 
 std::string unused_scene_options(const std::string& options) {
@@ -245,7 +263,7 @@ void solve(const SolveRequest& rq, SolveReport& rep) {
   ensure_initialized();
   const auto t0 = Clock::now();
   const PetscInt n = static_cast<PetscInt>(rq.b->size());
-  load_options(rq.pc, rq.options);
+  load_options(rq.pc, rq.options, rq.op && rq.p && rq.p->rows() > 0);
   Objects o;
   AijMatrix a, p;
   ShellContext ctx{rq.op, nullptr, 0, 0.0};

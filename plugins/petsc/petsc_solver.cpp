@@ -10,6 +10,7 @@
 #include "core/files.hpp"
 #include "core/lazy_module.hpp"
 #include "core/options.hpp"
+#include "core/single_blas_thread.hpp"
 #include "core/solver_checks.hpp"
 #include "plugins/petsc/petsc.hpp"
 #include "plugins/petsc/petsc_backend.hpp"
@@ -44,7 +45,7 @@ PetscSolver::PetscSolver(PetscOptions options, SourceLocation options_at, int ve
   uses_bond_ = opt_.preconditioner_operator == "bond" || (opt_.preconditioner_operator == "auto" && opt_.matrix_free);
 }
 
-void PetscSolver::fit_to(std::span<const BodySize>, std::size_t) {
+void PetscSolver::fit_to(std::span<const BodySize>, const SceneFit&) {
   const std::string problem = backend().check_options(opt_.ksp, opt_.preconditioner, opt_.options);
   if (!problem.empty()) throw InputError(options_at_, "solver petsc: " + problem);
 }
@@ -89,7 +90,11 @@ SolveStats PetscSolver::run(const SparseMatrix* a, const LinearOperator* op, con
   rq.max_iterations = opt_.max_iterations;
   rq.verbosity = verbosity_;
   SolveReport rep;
-  backend().solve(rq, rep);
+  {
+    // PETSc calls BLAS only for small dense blocks (GAMG's aggregates, Krylov vector updates).
+    const SingleBlasThread one_thread;
+    backend().solve(rq, rep);
+  }
   auxiliary_ = SparseMatrix();
   coordinates_.clear();
   if (!rep.unused_options.empty())

@@ -59,7 +59,7 @@ class PetscSolver : public LinearSolver {
   std::string kind() const override { return "petsc"; }
   /// Loads PETSc and checks the KSP, preconditioner and options on a small system: a bad option is
   /// an InputError at the scene's `options` before any assembly.
-  void fit_to(std::span<const BodySize> bodies, std::size_t couplings) override;
+  void fit_to(std::span<const BodySize> bodies, const SceneFit& fit) override;
 
  private:
   PetscOptions opt_;

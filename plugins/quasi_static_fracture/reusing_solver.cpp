@@ -4,40 +4,10 @@
 
 #include <chrono>
 
+#include "core/single_blas_thread.hpp"
 #include "core/stage_timer.hpp"
 
-// OpenBLAS's thread control, when OpenBLAS is the BLAS the program runs with (weak: absent otherwise).
-extern "C" {
-void openblas_set_num_threads(int) __attribute__((weak));
-int openblas_get_num_threads() __attribute__((weak));
-}
-
 namespace peribeam::quasi_static_fracture {
-
-namespace {
-
-/// One BLAS thread while it lives. The triangular solves with one right-hand side that CG repeats
-/// are memory-bound small BLAS-2 calls per supernode; OpenBLAS's threads cost more than they gain
-/// there (on pd_sen_fracture.yaml with most_critical: 15.7 s with 2 threads, 4.7 s with one).
-class SingleBlasThread {
- public:
-  SingleBlasThread() {
-    if (openblas_set_num_threads && openblas_get_num_threads) {
-      threads_ = openblas_get_num_threads();
-      openblas_set_num_threads(1);
-    }
-  }
-  ~SingleBlasThread() {
-    if (threads_ > 0) openblas_set_num_threads(threads_);
-  }
-  SingleBlasThread(const SingleBlasThread&) = delete;
-  SingleBlasThread& operator=(const SingleBlasThread&) = delete;
-
- private:
-  int threads_ = 0;
-};
-
-}  // namespace
 
 ReusingSolver::ReusingSolver(Reuse reuse, long cg_bound, double tolerance)
     : reuse_(reuse), cg_bound_(cg_bound), tolerance_(tolerance) {

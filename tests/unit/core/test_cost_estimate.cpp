@@ -15,6 +15,7 @@
 #include "core/cost_estimate.hpp"
 #include "core/dof_map.hpp"
 #include "core/object_factory.hpp"
+#include "core/solver_choice.hpp"
 #include "tests/support/test_support.hpp"
 
 using namespace peribeam;
@@ -75,8 +76,8 @@ TEST(CostEstimate, ExtrudedSectionCountsAreExactAndThePatternABound) {
   EXPECT_EQ(b.estimate.bonds, b.bonds[0]);
   EXPECT_GE(b.estimate.stiffness_nnz, static_cast<double>(b.nnz));
   EXPECT_LT(b.estimate.stiffness_nnz, 1.002 * static_cast<double>(b.nnz));
-  EXPECT_EQ(b.estimate.solver.type, "cg");  // the scene names cg with bond_factor
-  EXPECT_EQ(b.estimate.solver.preconditioner, "bond_factor");
+  EXPECT_EQ(b.estimate.solver.type, "petsc");  // auto: a linear static PD-only scene
+  EXPECT_EQ(b.estimate.solver.preconditioner, "matrix_free");
 }
 
 TEST(CostEstimate, BeamCountsAreExact) {
@@ -88,10 +89,10 @@ TEST(CostEstimate, BeamCountsAreExact) {
   }
 }
 
-TEST(CostEstimate, AutoChoosesBondFactorCgForAnUncoupledPdScene) {
+TEST(CostEstimate, AutoChoosesMatrixFreePetscForAnUncoupledPdScene) {
   const Built b = build("pd_notched_block.yaml");  // the scene names no solver
-  EXPECT_EQ(b.estimate.solver.type, "cg");
-  EXPECT_EQ(b.estimate.solver.preconditioner, "bond_factor");
+  EXPECT_EQ(b.estimate.solver.type, "petsc");
+  EXPECT_EQ(b.estimate.solver.preconditioner, "matrix_free");
   EXPECT_NE(b.estimate.solver.reason.find("100 % of 14400"), std::string::npos) << b.estimate.solver.reason;
   // The pre-crack removes bonds the estimate counts: an upper bound, close.
   EXPECT_GE(b.estimate.bonds, b.bonds[0]);
@@ -99,6 +100,14 @@ TEST(CostEstimate, AutoChoosesBondFactorCgForAnUncoupledPdScene) {
   const Built coupled = build("ibeam_l9_pd.yaml");
   EXPECT_EQ(coupled.estimate.solver.type, "cholmod");
   EXPECT_NE(coupled.estimate.solver.reason.find("couplings"), std::string::npos);
+  // An analysis that needs K assembled (one that cannot solve by an operator) gets bond-factor CG.
+  const BodySize pd{14400, true}, beam{3000, false};
+  const SolverChoice assembled = choose_solver(std::span(&pd, 1), 0, /*operator_solve=*/false);
+  EXPECT_EQ(assembled.type, "cg");
+  EXPECT_EQ(assembled.preconditioner, "bond_factor");
+  const BodySize mostly_beam[] = {{3000, true}, {9000, false}};
+  EXPECT_EQ(choose_solver(mostly_beam, 0, true).type, "cholmod");
+  EXPECT_EQ(choose_solver(std::span(&beam, 1), 0, true).type, "cholmod");
 }
 
 TEST(CostEstimate, RunReportsTheChoiceAndTheEstimate) {
@@ -108,11 +117,13 @@ TEST(CostEstimate, RunReportsTheChoiceAndTheEstimate) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(dir / "out" / "results.json");
   const auto j = nlohmann::json::parse(in);
-  EXPECT_EQ(j["solver"]["name"], "cg");
+  EXPECT_EQ(j["solver"]["name"], "petsc");
   EXPECT_EQ(j["solver"]["requested"], "auto");
   EXPECT_NE(j["solver"]["choice"].get<std::string>().find("bond part"), std::string::npos);
-  EXPECT_EQ(j["solver"]["settings"]["preconditioner"], "bond_factor");
-  EXPECT_EQ(j["estimate"]["solver"], "cg bond_factor");
+  EXPECT_EQ(j["solver"]["settings"]["preconditioner"], "gamg");
+  EXPECT_EQ(j["solver"]["settings"]["matrix_free"], "true");
+  EXPECT_EQ(j["solver"]["settings"]["tolerance"], 1e-10);
+  EXPECT_EQ(j["estimate"]["solver"], "petsc matrix_free");
   EXPECT_EQ(j["estimate"]["dofs"], 14400.0);
   const double ratio = j["estimate"]["peak_mib"].get<double>() / j["memory"]["peak_rss_mib"].get<double>();
   EXPECT_GT(ratio, 1 / 1.5);
@@ -129,7 +140,7 @@ TEST(CostEstimate, ATooBigSceneIsRefusedBeforeAnyWork) {
   EXPECT_NE(check.out.find("exceeds the memory available"), std::string::npos) << check.out;
   const auto r = test::run_peribeam("run " + scene + big);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("pd_ibeam_block.yaml:15:10: body 'block': the run needs about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pd_ibeam_block.yaml:16:10: body 'block': the run needs about"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
