@@ -93,7 +93,8 @@ void Run::build(bool operator_solve) {
     for (const auto& b : result_.bodies)
       sizes.push_back({b->dof_count(), dynamic_cast<const ParticleSet*>(b.get()) != nullptr});
     SceneFit fit{result_.couplings.size(), operator_solve, [this](const std::string& entry) {
-                   return factory_.make<LinearSolver>(Kind::solver, parse_entry(entry, Kind::solver, "solver auto", registry_));
+                   return factory_.make<LinearSolver>(Kind::solver,
+                                                      parse_entry(entry, Kind::solver, "solver auto", registry_));
                  }};
     solver_->fit_to(sizes, fit);
     if (const SolverChoice* c = solver_->choice(); c && options_.verbosity >= 2)
