@@ -5,7 +5,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps configure build peribeam demo run test bench clean seed-table asan fuzz benchmarks bench-fracture format-check format
+.PHONY: all deps configure build peribeam demo run test bench clean seed-table asan fuzz benchmarks bench-fracture bench-ccx format-check format
 
 all: build
 
@@ -73,6 +73,16 @@ benchmarks: peribeam
 	  nice -n 19 $(BUILD)/tools/peribeam bench share/bench/$$l.yaml -o $(BENCH_OUT)/$$l $(BENCH_FLAGS) || exit $$?; done
 	python3 tools/scripts/bench_doc.py docs/benchmarks.md $(BENCH_OUT) $(BENCH_LADDERS)
 	@$(MAKE) --no-print-directory bench-fracture
+	@$(MAKE) --no-print-directory bench-ccx
+
+# Side by side with CalculiX on the seed-like I-beam (docs/benchmarks.md "Against CalculiX"): the
+# cheapest model of each code at 2, 1, 0.5 and 0.3 % error, both on one pinned core, one thread,
+# alternating; about 6 minutes. Installs calculix-ccx when missing.
+bench-ccx: peribeam
+	@command -v ccx >/dev/null || PERIBEAM_EXTRA_PACKAGES=calculix-ccx tools/scripts/install_deps.sh
+	@mkdir -p $(BENCH_OUT)
+	python3 tools/scripts/ccx_side_by_side.py $(BUILD)/tools/peribeam --csv $(BENCH_OUT)/ccx_side_by_side.csv \
+	  | tee $(BENCH_OUT)/ccx_side_by_side.md
 
 # Crack growth in the notched seed-like I-beam (docs/fracture.md "Benchmark"): the shipped scheme
 # (total time, steps, solves, factorizations, peak memory, time per broken bond), the reference

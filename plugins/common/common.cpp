@@ -208,7 +208,8 @@ void register_plugin(Registry& reg) {
                                             });
   add_options<LinearSolver, AutoOptions>(
       reg, Kind::solver, "auto",
-      "the default: cg with bond_factor where PD bodies hold most unknowns and nothing is coupled, cholmod otherwise",
+      "the default: where PD bodies hold most unknowns and nothing is coupled, petsc matrix-free (linear static) or "
+      "cg with bond_factor; cholmod otherwise",
       [](const AutoOptions& o, const ParamSet&, BuildContext&) {
         return std::shared_ptr<LinearSolver>(make_auto_solver(o.tolerance));
       });

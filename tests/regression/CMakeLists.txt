@@ -8,7 +8,7 @@ peribeam_test(regression_scenes regression test_shipped_scenes.cpp)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(PERIBEAM_BASELINE_HEAVY
   "pd_block/CG 50" "pd_block/CG 100" "pd_block/CG 201" "pd_block/CG-bond 50" "pd_block/CG-bond 100"
-  "pd_block/CG-bond 201" "pd_block/CHOLMOD 50" "pd_block/CHOLMOD 100" "ibeam/L16 ×2" "ibeam/L16 ×3" "ibeam/L9 ×4"
+  "pd_block/CG-bond 201" "pd_block/Matrix-free 100" "pd_block/Matrix-free 201" "pd_block/CHOLMOD 50" "pd_block/CHOLMOD 100" "ibeam/L16 ×2" "ibeam/L16 ×3" "ibeam/L9 ×4"
   "square_cantilever/L16 4×4 40 B4" "pd_cantilever/Δx=1 δ/Δx=3" "pd_cantilever/Δx=1 δ/Δx=4" "pd_cantilever/Δx=0.5"
   "scene/pd_notched_block" "scene/pd_ibeam_block" "scene/ibeam_l9_pd_modal")
 set(PERIBEAM_BASELINE_ARGS)
