@@ -270,6 +270,75 @@ FractureResult fracture_of(const json& j) {
   return f;
 }
 
+json accuracy_json(const AccuracyResult& a) {
+  json models = json::array();
+  for (const auto& m : a.models) {
+    json mj{{"name", m.name},         {"overrides", m.overrides}, {"dofs", m.dofs},
+            {"unknowns", m.unknowns}, {"seconds", m.seconds},     {"values", m.values},
+            {"status", m.status}};
+    if (m.estimated_error) {
+      mj["estimated_error"] = *m.estimated_error;
+      mj["estimated_errors"] = m.estimated_errors;
+      mj["section_part"] = m.section_part;
+      mj["axial_part"] = m.axial_part;
+    }
+    models.push_back(mj);
+  }
+  return {{"target", a.target},
+          {"probes", a.probes},
+          {"quantity", a.quantity},
+          {"met", a.met},
+          {"message", a.message},
+          {"chosen", a.chosen},
+          {"estimated_errors", a.estimated_errors},
+          {"extrapolated", a.extrapolated},
+          {"budget", {{"unknowns", a.budget_unknowns}, {"seconds", a.budget_seconds}}},
+          {"cost", {{"seconds", a.cost_seconds}, {"solves", a.cost_solves}, {"unknowns", a.cost_unknowns},
+                    {"max_unknowns", a.max_unknowns}, {"reused_solve", a.reused_solve}}},
+          {"models", models}};
+}
+
+AccuracyResult accuracy_of(const json& j) {
+  AccuracyResult a;
+  read(j, "target", a.target);
+  read(j, "probes", a.probes);
+  read(j, "quantity", a.quantity);
+  read(j, "met", a.met);
+  read(j, "message", a.message);
+  read(j, "chosen", a.chosen);
+  read(j, "estimated_errors", a.estimated_errors);
+  read(j, "extrapolated", a.extrapolated);
+  if (auto b = j.find("budget"); b != j.end()) {
+    read(*b, "unknowns", a.budget_unknowns);
+    read(*b, "seconds", a.budget_seconds);
+  }
+  if (auto c = j.find("cost"); c != j.end()) {
+    read(*c, "seconds", a.cost_seconds);
+    read(*c, "solves", a.cost_solves);
+    read(*c, "unknowns", a.cost_unknowns);
+    read(*c, "max_unknowns", a.max_unknowns);
+    read(*c, "reused_solve", a.reused_solve);
+  }
+  for (const auto& mj : j.value("models", json::array())) {
+    AccuracyModel m;
+    read(mj, "name", m.name);
+    read(mj, "overrides", m.overrides);
+    read(mj, "dofs", m.dofs);
+    read(mj, "unknowns", m.unknowns);
+    read(mj, "seconds", m.seconds);
+    read(mj, "values", m.values);
+    read(mj, "status", m.status);
+    if (mj.contains("estimated_error")) {
+      m.estimated_error = mj["estimated_error"].get<double>();
+      read(mj, "estimated_errors", m.estimated_errors);
+      read(mj, "section_part", m.section_part);
+      read(mj, "axial_part", m.axial_part);
+    }
+    a.models.push_back(std::move(m));
+  }
+  return a;
+}
+
 }  // namespace
 
 double Results::stage_seconds(const std::string& name) const {
@@ -316,6 +385,7 @@ void to_json(json& j, const Results& r) {
   }
   if (r.modal) j["modal"] = modal_json(*r.modal);
   if (r.fracture) j["fracture"] = fracture_json(*r.fracture);
+  if (r.accuracy) j["accuracy"] = accuracy_json(*r.accuracy);
   j["files"] = r.files;
   j["warnings"] = r.warnings;
   j["stages_seconds"] = json::object();
@@ -372,6 +442,7 @@ void from_json(const json& j, Results& r) {
   }
   if (j.contains("modal")) r.modal = modal_of(j["modal"]);
   if (j.contains("fracture")) r.fracture = fracture_of(j["fracture"]);
+  if (j.contains("accuracy")) r.accuracy = accuracy_of(j["accuracy"]);
   read(j, "files", r.files);
   read(j, "warnings", r.warnings);
   // nlohmann orders object keys alphabetically; stages keep pipeline order where it is known.

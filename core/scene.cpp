@@ -7,6 +7,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -89,6 +91,86 @@ void parse_probes(const YAML::Node& pn, SceneValidator& v, Scene& scene) {
   }
 }
 
+/// The `accuracy:` map (after the probes, whose names it refers to).
+void parse_accuracy(const YAML::Node& an, SceneValidator& v, Scene& scene) {
+  AccuracyRequest a;
+  a.where = v.at(an);
+  const std::vector<std::string> keys{"target", "probes", "quantity", "budget"};
+  bool has_target = false;
+  for (auto& [k, val] : v.map_entries(an, "'accuracy'")) {
+    const std::string key = k.Scalar();
+    if (key == "target") {
+      const auto t = val.IsScalar() ? parse_fraction(val.Scalar()) : std::nullopt;
+      if (!t) v.fail(val, "accuracy target must be a relative error such as 0.005 or 0.5%, got " + SceneValidator::kind_of(val));
+      if (!(*t > 0 && *t < 1))
+        v.fail(val, "accuracy target must lie in (0, 1) (a relative error: 0.005 or 0.5%), got " + val.Scalar());
+      a.target = *t;
+      has_target = true;
+    } else if (key == "probes") {
+      if (!val.IsSequence() || val.size() == 0) v.fail(val, "accuracy probes must be a non-empty list of probe names");
+      std::vector<std::string> defined;
+      for (const auto& p : scene.probes) defined.push_back(p.name);
+      for (const auto& item : val) {
+        if (!item.IsScalar()) v.fail(item, "accuracy probes must be probe names, got " + SceneValidator::kind_of(item));
+        const std::string name = item.Scalar();
+        if (std::find(defined.begin(), defined.end(), name) == defined.end()) {
+          std::string msg = "unknown probe '" + name + "' in accuracy probes";
+          const std::string near = nearest(name, defined);
+          if (!near.empty()) msg += "; did you mean '" + near + "'?";
+          else if (defined.empty()) msg += " (the scene has no probes)";
+          else {
+            msg += " (defined:";
+            for (const auto& d : defined) msg += " " + d;
+            msg += ")";
+          }
+          v.fail(item, msg);
+        }
+        if (std::find(a.probes.begin(), a.probes.end(), name) != a.probes.end())
+          v.fail(item, "probe '" + name + "' is listed twice in accuracy probes");
+        a.probes.push_back(name);
+      }
+    } else if (key == "quantity") {
+      const std::vector<std::string> q{"magnitude", "x", "y", "z"};
+      if (!val.IsScalar() || std::find(q.begin(), q.end(), val.Scalar()) == q.end())
+        v.fail(val, "accuracy quantity must be one of magnitude, x, y, z, got " + SceneValidator::kind_of(val));
+      a.quantity = val.Scalar();
+    } else if (key == "budget") {
+      for (auto& [bk, bv] : v.map_entries(val, "accuracy budget")) {
+        const std::string b = bk.Scalar();
+        double x = 0;
+        try {
+          x = bv.IsScalar() ? bv.as<double>() : -1;
+        } catch (const YAML::Exception&) {
+          x = -1;
+        }
+        if (b == "unknowns") {
+          if (!(x >= 1) || x != std::floor(x) || x > 1e12)
+            v.fail(bv, "accuracy budget unknowns must be a whole number of at least 1, got " + SceneValidator::kind_of(bv));
+          a.max_unknowns = static_cast<long>(x);
+        } else if (b == "seconds") {
+          if (!(x > 0) || !std::isfinite(x))
+            v.fail(bv, "accuracy budget seconds must be a positive number, got " + SceneValidator::kind_of(bv));
+          a.max_seconds = x;
+        } else {
+          const std::string near = nearest(b, {"unknowns", "seconds"});
+          v.fail(bk, "unknown key '" + b + "' in accuracy budget" +
+                         (near.empty() ? " (valid: unknowns seconds)" : "; did you mean '" + near + "'?"));
+        }
+      }
+    } else {
+      const std::string near = nearest(key, keys);
+      v.fail(k, "unknown key '" + key + "' in 'accuracy'" +
+                    (near.empty() ? " (valid: target probes quantity budget)" : "; did you mean '" + near + "'?"));
+    }
+  }
+  if (!has_target) v.fail(an, "missing required key 'target' in 'accuracy' (a relative error: 0.005 or 0.5%)");
+  if (a.probes.empty()) {
+    if (scene.probes.empty()) v.fail(an, "accuracy needs probes: the scene defines none under 'probes'");
+    for (const auto& p : scene.probes) a.probes.push_back(p.name);
+  }
+  scene.accuracy = a;
+}
+
 /// Every name a reference parameter gave must be an entry of its kind.
 void check_references(const SceneValidator& v, const std::map<std::string, std::set<std::string>>& defined) {
   for (const auto& r : v.refs) {
@@ -159,7 +241,7 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
   scene.overrides = overrides;
   std::vector<std::string> top;
   for (const auto& s : kTopLevel) top.push_back(s.key);
-  for (const char* k : {"title", "probes", "solver", "analysis"}) top.push_back(k);
+  for (const char* k : {"title", "probes", "solver", "analysis", "accuracy"}) top.push_back(k);
   for (auto& [k, value] : v.map_entries(root, "the scene")) {
     const std::string key = k.Scalar();
     if (std::find(top.begin(), top.end(), key) == top.end()) {
@@ -188,11 +270,32 @@ Scene build_scene(YAML::Node root, const std::string& file, const std::vector<Ov
   single("solver", Kind::solver, scene.solver);
   single("analysis", Kind::analysis, scene.analysis);
   if (YAML::Node pn = root["probes"]) parse_probes(pn, v, scene);
+  if (YAML::Node an = root["accuracy"]; an && !an.IsNull()) parse_accuracy(an, v, scene);
   check_references(v, defined);
   return scene;
 }
 
 }  // namespace
+
+std::optional<double> parse_fraction(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  double scale = 1;
+  if (!t.empty() && t.back() == '%') {
+    t.pop_back();
+    while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+    scale = 0.01;
+  }
+  if (t.empty()) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(t, &used);
+    if (used != t.size() || !std::isfinite(x)) return std::nullopt;
+    return x * scale;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
                   const Registry& registry) {

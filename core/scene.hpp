@@ -26,6 +26,20 @@ struct Override {
   std::string value;  ///< YAML text of the new value
 };
 
+/// The scene's `accuracy:` request: choose the model from a target error (tools/accuracy.hpp,
+/// docs/cuf_beam.md "Choosing the model from a target error").
+struct AccuracyRequest {
+  double target = 0;                ///< relative error to meet, in (0, 1) ("0.5%" in the scene reads 0.005)
+  std::vector<std::string> probes;  ///< probes whose error is bounded (every probe of the scene when not given)
+  std::string quantity = "magnitude";  ///< what is compared at a probe: the displacement's `magnitude`, or `x`, `y`, `z`
+  long max_unknowns = 150000;          ///< budget: no model larger than this (dofs) is solved
+  double max_seconds = 600;            ///< budget: no solve starts once this much wall time is spent or predicted
+  SourceLocation where;                ///< the `accuracy:` map (or the --set that made it)
+};
+
+/// Reads "0.5%" or "0.005" as 0.005; nullopt when the text is neither.
+std::optional<double> parse_fraction(const std::string& text);
+
 /// The validated scene. Named kinds (materials, sections, bodies) keep file order.
 struct Scene {
   std::filesystem::path file;
@@ -36,6 +50,7 @@ struct Scene {
   ParamSet analysis;  ///< the registry's default analysis when the scene has none
   std::vector<Probe> probes;
   std::vector<Override> overrides;
+  std::optional<AccuracyRequest> accuracy;  ///< `accuracy:` when the scene (or --target-error) asks for it
 
   /// Entries of a kind (solver and analysis as one-element lists).
   std::vector<const ParamSet*> entries(Kind kind) const;

@@ -96,12 +96,6 @@ std::vector<std::string> string_list(const fs::path& file, const YAML::Node& n) 
   return out;
 }
 
-std::string slug_of(const std::string& name) {
-  std::string s;
-  for (unsigned char c : name) s += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '_';
-  return s;
-}
-
 Ladder load_ladder(const fs::path& file) {
   YAML::Node root;
   try {
@@ -293,6 +287,12 @@ double power_law(const std::vector<double>& n, const std::vector<double>& t) {
 }
 
 }  // namespace
+
+std::string slug_of(const std::string& name) {
+  std::string s;
+  for (unsigned char c : name) s += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '_';
+  return s;
+}
 
 std::map<std::string, double> parse_reference_values(const std::string& text) {
   std::map<std::string, double> out;

@@ -26,6 +26,9 @@ struct BenchOptions {
 /// Parses "A=-0.984,B=-1.28" (probe=value pairs) for --reference. InputError on bad syntax.
 std::map<std::string, double> parse_reference_values(const std::string& text);
 
+/// A model name as a folder name: letters and digits lowercased, everything else '_'.
+std::string slug_of(const std::string& name);
+
 /// What a bench run produced.
 struct BenchReport {
   std::string markdown;             ///< table, reference, fitted exponents

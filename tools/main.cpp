@@ -20,6 +20,7 @@
 #include "plugins/builtin.hpp"
 #include "plugins/outputs/outputs.hpp"
 #include "render/vtu_writer.hpp"
+#include "tools/accuracy.hpp"
 #include "tools/bench.hpp"
 #include "tools/huge_pages.hpp"
 #include "tools/table.hpp"
@@ -29,7 +30,7 @@ namespace {
 constexpr const char* kUsage = R"(peribeam — refined CUF beams with embedded peridynamic subdomains
 
 usage:
-  peribeam run SCENE [-o DIR] [--set PATH=VALUE]... [-q|-v] [--no-progress] [--force]
+  peribeam run SCENE [-o DIR] [--set PATH=VALUE]... [--target-error E] [-q|-v] [--no-progress] [--force]
   peribeam check SCENE [--set PATH=VALUE]...
   peribeam section SCENE [-o DIR] [--set PATH=VALUE]...
   peribeam voxelize SCENE [-o DIR] [--set PATH=VALUE]...
@@ -43,7 +44,10 @@ usage:
 
 commands:
   run       solve a scene; writes DIR/results.json, DIR/scene.resolved.yaml and the scene's outputs
-            (DIR defaults to results/<scene name>)
+            (DIR defaults to results/<scene name>); with a target error (the scene's `accuracy:` or
+            --target-error) it first chooses the cheapest model of the scene's CUF beams whose estimated
+            error meets it (models tried under DIR/accuracy/, the choice in results.json's `accuracy`)
+            and exits 1 when none within the budget does
   check     parse and validate a scene without solving it; print its cost estimate (dofs,
             particles, bonds, nonzeros, the solver `auto` chooses, predicted peak memory per solver)
   section   mesh the scene's cross-sections; print their properties and write DIR/section_<name>.vtu
@@ -74,6 +78,8 @@ options:
   -v, --verbose        print every stage
   --no-progress        no progress lines even on a terminal
   --force              run a scene whose predicted peak memory exceeds the memory available
+  --target-error E     choose the model from a relative error at the probes, 0.005 or 0.5%
+                       (as --set accuracy.target=E; the scene's `accuracy:` gives probes and budget)
 
 exit codes: 0 success, 1 numerical failure, 2 bad input or usage
 )";
@@ -123,7 +129,9 @@ Args parse_args(int argc, char** argv) {
         a.repeat = 0;
       }
       if (a.repeat < 1) throw peribeam::InputError("--repeat needs a positive integer, got '" + v + "'");
-    } else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
+    } else if (s == "--target-error") a.overrides.push_back({"accuracy.target", need_value(s)});
+    else if (s.rfind("--target-error=", 0) == 0) a.overrides.push_back({"accuracy.target", s.substr(15)});
+    else if (s == "--set") a.overrides.push_back(peribeam::parse_override(need_value(s)));
     else if (s.rfind("--set=", 0) == 0) a.overrides.push_back(peribeam::parse_override(s.substr(6)));
     else if (!s.empty() && s[0] == '-') throw peribeam::InputError("unknown option '" + s + "' (see peribeam --help)");
     else if (a.command.empty()) a.command = s;
@@ -198,6 +206,17 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   opts.verbosity = a.verbosity;
   opts.show_progress = a.progress;
   opts.force = a.force;
+  if (scene->accuracy) {
+    peribeam::AccuracyOptions ao;
+    ao.out_dir = opts.out_dir;
+    ao.overrides = a.overrides;
+    ao.verbosity = a.verbosity;
+    ao.force = a.force;
+    const auto outcome = peribeam::run_to_target(kernel, *scene, ao);
+    std::printf("%s\n", outcome.message.c_str());
+    if (a.verbosity > 0) std::printf("results in %s\n", (opts.out_dir / "results.json").string().c_str());
+    return outcome.met ? 0 : 1;
+  }
   const auto result = kernel.run(scene, opts, parse_s);
   if (a.verbosity > 0) {
     const peribeam::Results& r = result.results;
