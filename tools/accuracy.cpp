@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 /// The smallest observed order q kept in Richardson's error model C·h^q, and the order assumed with two levels.
 constexpr double kMinOrder = 0.5, kAssumedOrder = 1;
 /// Element counts of the axis levels, as multiples of the scene's.
-constexpr double kAxisFactors[] = {0.5, 0.75, 1, 1.5, 2, 3, 4};
+constexpr double kAxisFactors[] = {0.5, 0.75, 1, 1.5, 2, 3, 4, 6, 8};
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -102,7 +102,7 @@ AccuracyDimension taylor_dimension(const std::string& name, const std::string& p
   return d;
 }
 
-/// Axis levels of a beam: ½ … 4 times its elements; equal elements are given as nodes (the last
+/// Axis levels of a beam: ½ … 8 times its elements; equal elements are given as nodes (the last
 /// one exactly at `to`), graded ones keep their grading.
 std::optional<AccuracyDimension> axis_dimension(const ParamSet& body) {
   const ParamSet& axis = body.object("axis");
@@ -130,7 +130,8 @@ std::optional<AccuracyDimension> axis_dimension(const ParamSet& body) {
       l.set.push_back(path + ".elements=" + std::to_string(n));
     } else {
       std::string nodes = "[";
-      for (long k = 0; k <= n; ++k) nodes += (k ? ", " : "") + fmt("%.17g", k == n ? to : from + (to - from) * double(k) / double(n));
+      for (long k = 0; k <= n; ++k)
+        nodes += (k ? ", " : "") + fmt("%.17g", k == n ? to : from + (to - from) * double(k) / double(n));
       std::string v = "{from: " + fmt("%.17g", from) + ", to: " + fmt("%.17g", to) + ", element: " + element +
                       ", integration: " + axis.string("integration") + ", nodes: " + nodes + "]}";
       l.set.push_back(path + "=" + v);
@@ -253,8 +254,7 @@ class Walk {
     if (o_.verbosity > 0) {
       if (s.ok)
         std::fprintf(stderr, "accuracy: solved %s: %zu dofs, %.2f s\n", s.model.name.c_str(), s.model.dofs, s.model.seconds);
-      else
-        std::fprintf(stderr, "accuracy: %s: %s\n", s.model.name.c_str(), s.failure.c_str());
+      else std::fprintf(stderr, "accuracy: %s: %s\n", s.model.name.c_str(), s.failure.c_str());
     }
     order_.push_back(k);
     return &solved_.emplace(k, std::move(s)).first->second;
@@ -289,8 +289,8 @@ class Walk {
       for (const auto& p : a_.probes) {
         const double v = c->model.values.at(p);
         const double lo = l && l->ok ? l->model.values.at(p) : 0;
-        corr[d][p] = extrapolated_correction(v, lv[i].size, u->model.values.at(p), lv[i + 1].size, l && l->ok ? &lo : nullptr,
-                                             i > 0 ? lv[i - 1].size : 0, dims_[d].max_order);
+        corr[d][p] = extrapolated_correction(v, lv[i].size, u->model.values.at(p), lv[i + 1].size,
+                                             l && l->ok ? &lo : nullptr, i > 0 ? lv[i - 1].size : 0, dims_[d].max_order);
         total[p] += corr[d][p];
       }
     }
@@ -347,6 +347,29 @@ class Walk {
       }
       ++k[best];
     }
+    // Blocked before a model met the target (an enrichment over the budget): the models solved so far
+    // as enrichments, cheapest first, each judged with the solves it still needs, while the budget lasts.
+    if (!chosen) {
+      std::vector<Key> pool;
+      for (const auto& q : order_)
+        if (solved_.at(q).ok && !estimates.count(q)) pool.push_back(q);
+      std::stable_sort(pool.begin(), pool.end(), [&](const Key& x, const Key& y) {
+        return solved_.at(x).model.unknowns < solved_.at(y).model.unknowns;
+      });
+      for (const auto& q : pool) {
+        if (seconds() > a_.max_seconds) break;
+        const auto e = estimate(q, true);
+        if (!e) continue;
+        estimates[q] = *e;
+        if (o_.verbosity > 0)
+          std::fprintf(stderr, "accuracy: %s: estimated error %s (target %s)\n", name_of(q).c_str(),
+                       pct(e->max_error).c_str(), pct(a_.target).c_str());
+        if (e->max_error <= a_.target) {
+          chosen = q;
+          break;
+        }
+      }
+    }
     // A cheaper model whose estimate the solves made so far already form, and that meets the target.
     if (chosen) {
       for (const auto& q : order_) {
@@ -388,14 +411,16 @@ class Walk {
     for (std::size_t d = 0; d < dims_.size(); ++d) {
       Key up = k;
       ++up[d];
-      if (!valid(up)) return c->model.name + " is the richest level of " + dims_[d].name + ": nothing to estimate it against";
+      if (!valid(up))
+        return c->model.name + " is the richest level of " + dims_[d].name + ": nothing to estimate it against";
       const Solved* u = solve(up);
       if (u && !u->ok) return u->model.name + " (to estimate " + c->model.name + "): " + u->failure;
     }
     return "no estimate";
   }
 
-  AccuracyOutcome finish(const std::optional<Key>& chosen, const std::map<Key, Estimate>& estimates, const std::string& stop) {
+  AccuracyOutcome finish(const std::optional<Key>& chosen, const std::map<Key, Estimate>& estimates,
+                         const std::string& stop) {
     AccuracyResult acc;
     acc.target = a_.target;
     acc.probes = a_.probes;
@@ -427,8 +452,8 @@ class Walk {
     const std::string cost_text = std::to_string(cost_solves_) + " solves, " + fmt("%.1f", cost_seconds_) + " s";
     AccuracyOutcome out;
     if (!reported) {
-      acc.message = "target error " + pct(a_.target) + " not met within the budget (" + budget + "): no estimate could be formed (" +
-                    stop + "); " + cost_text;
+      acc.message = "target error " + pct(a_.target) + " not met within the budget (" + budget +
+                    "): no estimate could be formed (" + stop + "); " + cost_text;
       acc.met = false;
       const fs::path f = o_.out_dir / "results.json";
       Results r;
@@ -460,7 +485,8 @@ class Walk {
       r = s.results;
       acc.reused_solve = true;
       std::error_code ec;
-      fs::copy_file(s.dir / "scene.resolved.yaml", o_.out_dir / "scene.resolved.yaml", fs::copy_options::overwrite_existing, ec);
+      fs::copy_file(s.dir / "scene.resolved.yaml", o_.out_dir / "scene.resolved.yaml", fs::copy_options::overwrite_existing,
+                    ec);
     } else {
       std::vector<Override> ov = o_.overrides;
       for (const auto& x : s.model.overrides) ov.push_back(parse_override(x));
@@ -547,7 +573,8 @@ std::vector<AccuracyDimension> accuracy_dimensions(const Scene& scene) {
   for (const auto& body : scene.bodies) {
     if (body.type != "cuf_beam") continue;
     const std::string path = "bodies." + body.name;
-    auto region = [&](const ParamSet& expansion, const std::string& section, const std::string& at, const std::string& name) {
+    auto region = [&](const ParamSet& expansion, const std::string& section, const std::string& at,
+                      const std::string& name) {
       if (expansion.type == "taylor") expansions.push_back(taylor_dimension(name, at, expansion));
       else if (le_sections.insert(section).second)
         if (const ParamSet* s = find_entry(scene.sections, section)) sections.push_back(section_dimension(*s));
@@ -559,7 +586,8 @@ std::vector<AccuracyDimension> accuracy_dimensions(const Scene& scene) {
         const ParamSet& span = *spans[k];
         const std::string section = span.has("section") ? span.string("section") : body.string("section");
         region(span.object("expansion"), section, path + ".kinematics." + std::to_string(k) + ".expansion",
-               "expansion of " + body.name + " on [" + fmt("%g", span.real("from")) + ", " + fmt("%g", span.real("to")) + "]");
+               "expansion of " + body.name + " on [" + fmt("%g", span.real("from")) + ", " + fmt("%g", span.real("to")) +
+                   "]");
       }
     }
     if (auto a = axis_dimension(body)) axes.push_back(*a);
@@ -575,8 +603,10 @@ AccuracyOutcome run_to_target(const Kernel& kernel, const Scene& scene, const Ac
   if (!scene.accuracy) throw InputError("the scene asks for no target error");
   const AccuracyRequest& a = *scene.accuracy;
   if (scene.analysis.type != "linear_static")
-    throw InputError(a.where, "accuracy: the target error is judged on probe displacements of a linear_static analysis; "
-                              "the scene's analysis is " + scene.analysis.type);
+    throw InputError(a.where,
+                     "accuracy: the target error is judged on probe displacements of a linear_static analysis; "
+                     "the scene's analysis is " +
+                         scene.analysis.type);
   auto dims = accuracy_dimensions(scene);
   if (dims.empty()) throw InputError(a.where, "accuracy: the scene has no cuf_beam body whose model could be refined");
   prepare_output_dir(options.out_dir);

@@ -2,7 +2,7 @@
 /// Choosing the model from a target error (`accuracy:` in a scene, `peribeam run --target-error`;
 /// docs/cuf_beam.md, "Choosing the model from a target error"). The scene's CUF beams span a grid of
 /// models: one dimension per section expansion (an LE section mesh: L4, L9, L16 cells, then the
-/// mesh refined ×2, ×3, ×4; a TE region: its order) and one per beam axis (element counts ½ … 4
+/// mesh refined ×2, ×3, ×4; a TE region: its order) and one per beam axis (element counts ½ … 8
 /// times the scene's). The error of a model is estimated from one step richer in every dimension,
 /// with the geometric (Richardson) tail when the step below exists too; the walk goes from the
 /// cheapest model towards richer ones, each step in the dimension whose estimated share of the
@@ -23,7 +23,7 @@ namespace peribeam {
 struct AccuracyLevel {
   std::string label;             ///< e.g. "L16 ×2", "TE-3", "8 B4"
   std::vector<std::string> set;  ///< PATH=VALUE overrides
-  double size = 1;               ///< h of the error model C·h^q: 1/elements (axis), 1/(refinement × cell order) (LE), 1/order (TE)
+  double size = 1;  ///< h of the error model C·h^q: 1/elements (axis), 1/(refinement × cell order) (LE), 1/order (TE)
 };
 
 /// A dimension of the model grid, its levels from cheap to rich.
