@@ -273,9 +273,8 @@ FractureResult fracture_of(const json& j) {
 json accuracy_json(const AccuracyResult& a) {
   json models = json::array();
   for (const auto& m : a.models) {
-    json mj{{"name", m.name},         {"overrides", m.overrides}, {"dofs", m.dofs},
-            {"unknowns", m.unknowns}, {"seconds", m.seconds},     {"values", m.values},
-            {"status", m.status}};
+    json mj{{"name", m.name},       {"overrides", m.overrides}, {"dofs", m.dofs},    {"unknowns", m.unknowns},
+            {"seconds", m.seconds}, {"values", m.values},       {"status", m.status}};
     if (m.estimated_error) {
       mj["estimated_error"] = *m.estimated_error;
       mj["estimated_errors"] = m.estimated_errors;
@@ -293,8 +292,12 @@ json accuracy_json(const AccuracyResult& a) {
           {"estimated_errors", a.estimated_errors},
           {"extrapolated", a.extrapolated},
           {"budget", {{"unknowns", a.budget_unknowns}, {"seconds", a.budget_seconds}}},
-          {"cost", {{"seconds", a.cost_seconds}, {"solves", a.cost_solves}, {"unknowns", a.cost_unknowns},
-                    {"max_unknowns", a.max_unknowns}, {"reused_solve", a.reused_solve}}},
+          {"cost",
+           {{"seconds", a.cost_seconds},
+            {"solves", a.cost_solves},
+            {"unknowns", a.cost_unknowns},
+            {"max_unknowns", a.max_unknowns},
+            {"reused_solve", a.reused_solve}}},
           {"models", models}};
 }
 

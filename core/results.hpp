@@ -144,15 +144,15 @@ struct FractureResult {
 
 /// One model the target-error choice solved (tools/accuracy.cpp): a candidate or an enrichment of one.
 struct AccuracyModel {
-  std::string name;                                 ///< e.g. "L16 ×1, 8 B4"
-  std::vector<std::string> overrides;               ///< the --set PATH=VALUE that make it from the scene
-  std::size_t dofs = 0, unknowns = 0;               ///< of its run (unknowns: handed to the solver)
-  double seconds = 0;                               ///< its run's stages total
-  std::map<std::string, double> values;             ///< the compared quantity at each probe
-  std::optional<double> estimated_error;            ///< max over the probes, when an estimate was formed
-  std::map<std::string, double> estimated_errors;   ///< per probe
-  std::map<std::string, double> section_part;       ///< signed relative correction from the section enrichment
-  std::map<std::string, double> axial_part;         ///< signed relative correction from the axial enrichment
+  std::string name;                                ///< e.g. "L16 ×1, 8 B4"
+  std::vector<std::string> overrides;              ///< the --set PATH=VALUE that make it from the scene
+  std::size_t dofs = 0, unknowns = 0;              ///< of its run (unknowns: handed to the solver)
+  double seconds = 0;                              ///< its run's stages total
+  std::map<std::string, double> values;            ///< the compared quantity at each probe
+  std::optional<double> estimated_error;           ///< max over the probes, when an estimate was formed
+  std::map<std::string, double> estimated_errors;  ///< per probe
+  std::map<std::string, double> section_part;      ///< signed relative correction from the section enrichment
+  std::map<std::string, double> axial_part;        ///< signed relative correction from the axial enrichment
   std::string status;  ///< chosen, rejected (estimate above target), enrichment (solved only to estimate others)
 };
 
@@ -161,18 +161,18 @@ struct AccuracyResult {
   double target = 0;
   std::vector<std::string> probes;
   std::string quantity;
-  bool met = false;                                 ///< the chosen model's estimate meets the target
-  std::string message;                              ///< one line: what was chosen, or why nothing was
-  std::string chosen;                               ///< the model whose results these are (empty when none)
-  std::map<std::string, double> estimated_errors;   ///< the chosen model's, per probe
-  std::map<std::string, double> extrapolated;       ///< the estimate of the converged value per probe
+  bool met = false;                                ///< the chosen model's estimate meets the target
+  std::string message;                             ///< one line: what was chosen, or why nothing was
+  std::string chosen;                              ///< the model whose results these are (empty when none)
+  std::map<std::string, double> estimated_errors;  ///< the chosen model's, per probe
+  std::map<std::string, double> extrapolated;      ///< the estimate of the converged value per probe
   long budget_unknowns = 0;
   double budget_seconds = 0;
-  double cost_seconds = 0;                          ///< wall time of every solve the choice made
-  std::size_t cost_solves = 0, cost_unknowns = 0;   ///< solves made; unknowns summed over them
-  std::size_t max_unknowns = 0;                     ///< the largest model solved
-  bool reused_solve = false;                        ///< the chosen model's results are those of its estimate run
-  std::vector<AccuracyModel> models;                ///< every model solved, in the order solved
+  double cost_seconds = 0;                         ///< wall time of every solve the choice made
+  std::size_t cost_solves = 0, cost_unknowns = 0;  ///< solves made; unknowns summed over them
+  std::size_t max_unknowns = 0;                    ///< the largest model solved
+  bool reused_solve = false;                       ///< the chosen model's results are those of its estimate run
+  std::vector<AccuracyModel> models;               ///< every model solved, in the order solved
 };
 
 /// Everything results.json holds.

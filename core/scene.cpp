@@ -101,7 +101,8 @@ void parse_accuracy(const YAML::Node& an, SceneValidator& v, Scene& scene) {
     const std::string key = k.Scalar();
     if (key == "target") {
       const auto t = val.IsScalar() ? parse_fraction(val.Scalar()) : std::nullopt;
-      if (!t) v.fail(val, "accuracy target must be a relative error such as 0.005 or 0.5%, got " + SceneValidator::kind_of(val));
+      if (!t)
+        v.fail(val, "accuracy target must be a relative error such as 0.005 or 0.5%, got " + SceneValidator::kind_of(val));
       if (!(*t > 0 && *t < 1))
         v.fail(val, "accuracy target must lie in (0, 1) (a relative error: 0.005 or 0.5%), got " + val.Scalar());
       a.target = *t;

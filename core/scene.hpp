@@ -29,8 +29,8 @@ struct Override {
 /// The scene's `accuracy:` request: choose the model from a target error (tools/accuracy.hpp,
 /// docs/cuf_beam.md "Choosing the model from a target error").
 struct AccuracyRequest {
-  double target = 0;                ///< relative error to meet, in (0, 1) ("0.5%" in the scene reads 0.005)
-  std::vector<std::string> probes;  ///< probes whose error is bounded (every probe of the scene when not given)
+  double target = 0;                   ///< relative error to meet, in (0, 1) ("0.5%" in the scene reads 0.005)
+  std::vector<std::string> probes;     ///< probes whose error is bounded (every probe of the scene when not given)
   std::string quantity = "magnitude";  ///< what is compared at a probe: the displacement's `magnitude`, or `x`, `y`, `z`
   long max_unknowns = 150000;          ///< budget: no model larger than this (dofs) is solved
   double max_seconds = 600;            ///< budget: no solve starts once this much wall time is spent or predicted
