@@ -214,4 +214,17 @@ TEST(Accuracy, UnreachableTargetExitsOneWithOneLineAndSaysWhatWasTried) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Accuracy, BadTargetErrorOnTheCommandLineIsOneLocatedLineExitTwo) {
+  const auto dir = test::temp_dir("accuracy");
+  const auto scene = test::write_text(dir / "beam.yaml", kBeam);
+  const auto r =
+      test::run_peribeam("run '" + scene.string() + "' -q -o '" + (dir / "out").string() + "' --target-error 120%");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("--set accuracy.target=120%", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("must lie in (0, 1)"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
