@@ -151,6 +151,17 @@ TEST(Accuracy, GridOfTheIBeamScene) {
   EXPECT_EQ(dims[1].levels.front().label, "5 B4");
   EXPECT_EQ(dims[1].levels.back().label, "80 B4");
   EXPECT_DOUBLE_EQ(dims[1].max_order, 1);  // equal elements
+  // A kinematics span on its own section: a dimension of its own (the expansion is chosen per span).
+  const Scene m =
+      load_scene(test::source_path("share/scenes/ibeam_l9.yaml"),
+                 {{"sections.l16", "{type: i_section, flange_width: 41, flange_thickness: 3, web_thickness: 3, height: 47}"},
+                  {"bodies.beam.kinematics", "[{from: 500, to: 1000, section: l16, expansion: {type: lagrange}}]"}},
+                 k.registry());
+  const auto mdims = accuracy_dimensions(m);
+  ASSERT_EQ(mdims.size(), 3u);
+  EXPECT_EQ(mdims[0].name, "section ibeam");
+  EXPECT_EQ(mdims[1].name, "section l16");
+  EXPECT_TRUE(mdims[2].axial);
   // A TE body: its order (TE-2 … with poisson_correction auto) and its axis, graded here.
   const Scene t = parse_scene(kBeam, "s.yaml", {{"bodies.beam.axis.grading", "{ratio: 4}"}}, k.registry());
   const auto tdims = accuracy_dimensions(t);
