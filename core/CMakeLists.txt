@@ -9,7 +9,7 @@ add_library(peribeam_core STATIC
   error.cpp params.cpp registry.cpp scene.cpp material.cpp dof_map.cpp progress.cpp body.cpp model.cpp
   scene_validator.cpp scene_overrides.cpp scene_resolved_yaml.cpp
   assembly.cpp solver_checks.cpp cholmod_factor.cpp cholmod_solver.cpp umfpack_solver.cpp cg_solver.cpp auto_solver.cpp solver_choice.cpp cost_estimate.cpp elimination.cpp constrained_solve.cpp system_operator.cpp build_context.cpp files.cpp region_params.cpp
-  lazy_module.cpp object_factory.cpp stage_timer.cpp interrupt.cpp results.cpp run_result.cpp run.cpp kernel.cpp version.cpp
+  lazy_module.cpp process_ranks.cpp object_factory.cpp stage_timer.cpp interrupt.cpp results.cpp run_result.cpp run.cpp kernel.cpp version.cpp
   ${PERIBEAM_GIT_COMMIT_CPP})
 add_dependencies(peribeam_core peribeam_git_commit)
 target_include_directories(peribeam_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 
 #include "core/elimination.hpp"
 #include "core/particle_set.hpp"
+#include "core/process_ranks.hpp"
 #include "core/system_operator.hpp"
 
 namespace peribeam {
@@ -23,6 +24,24 @@ using Triplet = Eigen::Triplet<double, SparseIndex>;
   throw SingularMatrixError(msg, e.column());
 }
 
+/// In a run over several processes: who owns each unknown's row and which this process reads, from
+/// the bodies (DistributedRows; other bodies are rank 0's and read everywhere). Couplings would
+/// mix rows of different processes: such runs are refused before they start.
+void share_out(const DofMap& dofs, const std::vector<std::size_t>& unknown_to_global, bool coupled, LinearSolver& solver) {
+  if (launch_ranks().size <= 1) return;
+  if (coupled) throw InputError("a run over several processes cannot eliminate couplings");
+  std::vector<int> owner(unknown_to_global.size(), 0);
+  std::vector<std::uint8_t> needed(unknown_to_global.size(), 1);
+  for (std::size_t e = 0; e < unknown_to_global.size(); ++e) {
+    const auto [body, local] = dofs.locate(unknown_to_global[e]);
+    if (const auto* d = dynamic_cast<const DistributedRows*>(body)) {
+      owner[e] = d->node_owner(local / 3);
+      needed[e] = d->node_needed(local / 3) ? 1 : 0;
+    }
+  }
+  solver.set_distribution(std::move(owner), std::move(needed));
+}
+
 }  // namespace
 
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
@@ -36,6 +55,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     if (dofs.equation(g) < 0) out.u[g] = dofs.fixed_value(g);
 
   const std::vector<ConstraintRow> rows = constraint_rows(dofs, mpcs);
+  if (!rows.empty()) share_out(dofs, {}, true, solver);
 
   Eigen::VectorXd u_free(n);
   if (rows.empty()) {
@@ -43,6 +63,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
     for (std::size_t e = 0; e < n; ++e) map[e] = dofs.global_of_equation(static_cast<long>(e));
     if (p.rows()) solver.set_auxiliary(std::move(p));
     solver.set_coordinates(unknown_coordinates(dofs, map));
+    share_out(dofs, map, false, solver);
     try {
       out.stats = solver.solve(k, Storage::upper, f, u_free);
     } catch (const SingularMatrixError& e) {
@@ -147,6 +168,7 @@ ConstrainedSolution solve_constrained_matrix_free(const DofMap& dofs, const Eige
   if (!rows.empty() && method != ConstraintMethod::eliminate)
     throw InputError("solver '" + solver.kind() +
                      "': a matrix-free operator needs couplings eliminated, not a saddle point");
+  if (!rows.empty()) share_out(dofs, {}, true, solver);
   SystemOperator op(dofs);
   Eigen::VectorXd u_free;
   std::vector<std::size_t> map(n);
@@ -154,6 +176,7 @@ ConstrainedSolution solve_constrained_matrix_free(const DofMap& dofs, const Eige
   if (rows.empty()) {
     if (p.rows()) solver.set_auxiliary(std::move(p));
     solver.set_coordinates(unknown_coordinates(dofs, map));
+    share_out(dofs, map, false, solver);
     try {
       out.stats = solver.solve_operator(op, f, u_free);
     } catch (const SingularMatrixError& e) {

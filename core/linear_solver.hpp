@@ -84,6 +84,11 @@ class LinearSolver : public SceneObject {
   /// come in complete nodes of one particle set each (unknowns 3k, 3k+1, 3k+2 = node k's x, y, z);
   /// empty otherwise. Multigrid preconditioners build the rigid-body modes from them.
   virtual void set_coordinates(std::vector<double> xyz) {}
+  /// In a run over several processes (core/process_ranks.hpp), before each solve: per unknown, the
+  /// rank that owns its row, and whether this process's operator reads its value (DistributedRows).
+  /// The operator and matrices handed to the solve are then correct on this process's rows only.
+  /// Solvers that cannot share a solve out ignore it (such runs are refused before they start).
+  virtual void set_distribution(std::vector<int> owner, std::vector<std::uint8_t> needed) {}
   /// Name used in results.json.
   virtual std::string kind() const = 0;
   /// Called once the bodies and couplings exist, before constraint_method(): a solver that adapts to

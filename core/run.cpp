@@ -10,6 +10,7 @@
 #include "core/files.hpp"
 #include "core/interrupt.hpp"
 #include "core/particle_set.hpp"
+#include "core/process_ranks.hpp"
 #include "core/system_operator.hpp"
 #include "core/version.hpp"
 
@@ -51,6 +52,8 @@ Run::Run(const Registry& registry, std::shared_ptr<const Scene> scene, RunOption
       ctx_(build_context(*scene, options_.verbosity, progress_)),
       factory_(registry, ctx_) {
   result_.scene = std::move(scene);
+  // In a run over several processes rank 0 alone writes (post and write do nothing elsewhere).
+  if (launch_ranks().rank > 0) return;
   created_dir_ = !std::filesystem::exists(options_.out_dir);
   prepare_output_dir(options_.out_dir);
   if (created_dir_) set_interrupt_cleanup(options_.out_dir);
@@ -331,6 +334,7 @@ void Run::record_solve(const SolveStats& stats, ConstraintMethod method, double 
 }
 
 void Run::post() {
+  if (launch_ranks().rank > 0) return;
   const Scene& s = scene();
   const DofMap& dofs = *result_.dofs;
   StageTimer t = stage("post");
@@ -417,6 +421,10 @@ bool Run::outputs_want_steps() const {
 }
 
 void Run::write() {
+  if (launch_ranks().rank > 0) {
+    wrote_ = true;
+    return;
+  }
   Results& r = result_.results;
   {
     StageTimer t = stage("output");

@@ -1,12 +1,16 @@
 // The `peribeam` command: run, check, plugins, describe, version.
 #include <malloc.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/cost_estimate.hpp"
@@ -15,6 +19,7 @@
 #include "core/kernel.hpp"
 #include "core/object_factory.hpp"
 #include "core/particle_set.hpp"
+#include "core/process_ranks.hpp"
 #include "core/version.hpp"
 #include "geometry/section_mesh.hpp"
 #include "plugins/builtin.hpp"
@@ -172,11 +177,42 @@ int describe_type(const peribeam::Registry& reg, const std::string& name) {
   return 0;
 }
 
+/// Under mpirun: what a run over several processes supports (the petsc solver on a linear static
+/// analysis of bodies without couplings, docs/scale_out.md), or the reason it does not; empty if fine.
+/// Under mpirun, unless OMP_NUM_THREADS says otherwise: the machine's cores shared among the
+/// processes on it (OMPI_COMM_WORLD_LOCAL_SIZE, else all of them), at least one thread each. The
+/// bond kernels' threads would otherwise compete with the other processes for the same cores.
+void share_threads(int ranks) {
+  if (std::getenv("OMP_NUM_THREADS")) return;
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const int here = local ? std::max(1, std::atoi(local)) : ranks;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  omp_set_num_threads(std::max(1, std::min(omp_get_num_procs(), cores / here)));
+}
+
+std::string launch_problem(const peribeam::Scene& scene, int ranks) {
+  std::string why;
+  if (scene.solver.type != "petsc") why = "its solver is '" + scene.solver.type + "'";
+  else if (!scene.couplings.empty()) why = "it couples bodies (" + std::to_string(scene.couplings.size()) + " couplings)";
+  else if (scene.analysis.type != "linear_static") why = "its analysis is '" + scene.analysis.type + "'";
+  if (why.empty()) return {};
+  return scene.file.string() + ": this scene cannot run over " + std::to_string(ranks) + " processes: " + why +
+         "; mpirun -n N runs linear static scenes without couplings whose solver is petsc "
+         "(solver: {type: petsc, matrix_free: true}); run it without mpirun";
+}
+
 int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   const std::filesystem::path file =
       single_argument(a, std::string("peribeam ") + (check_only ? "check" : "run") + " SCENE [-o DIR] [--set KEY=VALUE]...");
   auto t0 = std::chrono::steady_clock::now();
-  auto scene = kernel.load(file, a.overrides);
+  std::shared_ptr<const peribeam::Scene> scene;
+  try {
+    scene = kernel.load(file, a.overrides);
+  } catch (const peribeam::InputError&) {
+    // Under mpirun every process finds the same fault in the scene: rank 0 alone says it.
+    if (peribeam::launch_ranks().rank > 0) return 2;
+    throw;
+  }
   const double parse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (check_only) {
     peribeam::BuildContext ctx = peribeam::build_context(*scene, a.verbosity, false);
@@ -198,8 +234,19 @@ int run(const Args& a, peribeam::Kernel& kernel, bool check_only) {
   opts.verbosity = a.verbosity;
   opts.show_progress = a.progress;
   opts.force = a.force;
+  // Under mpirun every process runs the scene; rank 0 alone prints and writes (core/run.cpp).
+  const peribeam::LaunchRanks& ranks = peribeam::launch_ranks();
+  if (ranks.size > 1) {
+    const std::string problem = launch_problem(*scene, ranks.size);
+    if (!problem.empty()) {
+      if (ranks.rank > 0) return 2;
+      throw peribeam::InputError(problem);
+    }
+    if (ranks.rank > 0) opts.verbosity = 0, opts.show_progress = false;
+    share_threads(ranks.size);
+  }
   const auto result = kernel.run(scene, opts, parse_s);
-  if (a.verbosity > 0) {
+  if (opts.verbosity > 0) {
     const peribeam::Results& r = result.results;
     if (r.modal) {
       std::printf("%s: %zu dofs (%zu free), %zu modes in %.3f s, total %.3f s\n", file.string().c_str(), r.dofs.total,
@@ -339,6 +386,24 @@ int bench_command(const Args& a) {
   return 0;
 }
 
+/// "rank r: " before an error of a process other than rank 0 under mpirun.
+std::string rank_prefix() {
+  const peribeam::LaunchRanks& r = peribeam::launch_ranks();
+  return r.size > 1 && r.rank > 0 ? "rank " + std::to_string(r.rank) + ": " : "";
+}
+
+/// The exit code of a failed command. Under mpirun a failing process leaves at once, without the
+/// exit handlers: MPI's finalization would wait for the other processes, which may wait for this
+/// one; the launcher ends them when it sees the failure.
+int failed(int code) {
+  if (peribeam::launch_ranks().size > 1) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(code);
+  }
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -393,13 +458,13 @@ int main(int argc, char** argv) {
     }
     throw peribeam::InputError("unknown command '" + a.command + "' (see peribeam --help)");
   } catch (const peribeam::InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
+    std::fprintf(stderr, "%s%s\n", rank_prefix().c_str(), e.what());
+    return failed(2);
   } catch (const peribeam::NumericalError& e) {
-    std::fprintf(stderr, "numerical failure: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "%snumerical failure: %s\n", rank_prefix().c_str(), e.what());
+    return failed(1);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "internal error: %s\n", e.what());
-    return 3;
+    std::fprintf(stderr, "%sinternal error: %s\n", rank_prefix().c_str(), e.what());
+    return failed(3);
   }
 }

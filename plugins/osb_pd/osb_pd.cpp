@@ -353,6 +353,9 @@ std::shared_ptr<PdBody> make_body(const OsbPdOptions& opt, const ParamSet& p, Bu
                              ") holds no particle of PD body '" + p.name + "'");
     o.no_fail.push_back(box);
   }
+  // Under mpirun every process builds the grid and shares out the families (PdBody).
+  o.rank = launch_ranks().rank;
+  o.ranks = launch_ranks().size;
   try {
     return std::make_shared<PdBody>(p.name, std::move(grid), std::move(o));
   } catch (const pd::PdInputError& e) {

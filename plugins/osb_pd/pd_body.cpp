@@ -50,8 +50,9 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
     by_index_[key(ix[0], ix[1], ix[2])] = static_cast<std::uint32_t>(p);
   }
 
+  if (opt_.ranks > 1) share_out();
   const auto t0 = std::chrono::steady_clock::now();
-  families_ = find_families(grid_.positions, opt_.horizon, dx, opt_.partial_volumes);
+  families_ = find_families(grid_.positions, opt_.horizon, dx, opt_.partial_volumes, needed_);
   search_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::size_t> had_bonds(grid_.size());
   for (std::size_t i = 0; i < grid_.size(); ++i) had_bonds[i] = families_.offset[i + 1] - families_.offset[i];
@@ -59,8 +60,10 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
 
   // Guards: no particle may be left without bonds, or with bonds in fewer than three directions
   // (it could then move without resistance and the system would be singular).
+  // Shared out, each process checks the particles it owns.
   std::vector<std::size_t> lonely, flat;
   for (std::size_t i = 0; i < grid_.size(); ++i) {
+    if (opt_.ranks > 1 && node_owner(i) != opt_.rank) continue;
     const std::size_t b0 = families_.offset[i], b1 = families_.offset[i + 1];
     if (b0 == b1) {
       lonely.push_back(i);
@@ -107,9 +110,12 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
   component_ = bond_components(families_, components_);
   // Bond pairs: the elements of bond-based bodies, and of the preconditioner operator P that only
   // cg/bond_factor assembles (16 bytes per pair: 15 MB on the seed's block).
+  // Shared out: the pairs of two particles with families (every pair on an owned particle's row).
   for (std::size_t i = 0; i < grid_.size(); ++i)
-    for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k)
-      if (families_.neighbour[k] > i) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
+    for (std::size_t k = families_.offset[i]; k < families_.offset[i + 1]; ++k) {
+      const std::size_t j = families_.neighbour[k];
+      if (j > i && node_needed(j)) pairs_.emplace_back(static_cast<std::uint32_t>(i), k);
+    }
   if (can_fail()) {
     if (!(*opt_.critical_stretch > 0))
       throw PdInputError("critical_stretch", who + ": the critical stretch must be positive");
@@ -130,6 +136,44 @@ PdBody::PdBody(std::string name, ParticleGrid grid, PdOptions options) : grid_(s
     for (const Region& z : opt_.no_fail)
       for (std::size_t p : particles_in(z, 1e-9 * dx)) may_fail_[p] = 0;
   }
+}
+
+void PdBody::share_out() {
+  const std::size_t n = grid_.size();
+  const auto r = static_cast<std::size_t>(opt_.rank), size = static_cast<std::size_t>(opt_.ranks);
+  const std::size_t first = n * r / size, last = n * (r + 1) / size;
+  const double reach = opt_.partial_volumes ? opt_.horizon + 0.5 * grid_.spacing : opt_.horizon;
+  const double grow = 2 * reach + 1e-9 * grid_.spacing;
+  Vec3 lo = Vec3::Constant(Region::inf), hi = Vec3::Constant(-Region::inf);
+  for (std::size_t p = first; p < last; ++p) {
+    lo = lo.cwiseMin(grid_.positions[p]);
+    hi = hi.cwiseMax(grid_.positions[p]);
+  }
+  lo.array() -= grow;
+  hi.array() += grow;
+  needed_.assign(n, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3& x = grid_.positions[p];
+    needed_[p] = (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+  }
+}
+
+int PdBody::node_owner(std::size_t p) const {
+  if (opt_.ranks <= 1) return 0;
+  // The range of rank r is [n r / R, n (r + 1) / R): p is in the last one that starts at or before it.
+  const auto size = static_cast<std::size_t>(opt_.ranks);
+  return static_cast<int>(((p + 1) * size - 1) / grid_.size());
+}
+
+const PdBody& PdBody::whole() const {
+  if (opt_.ranks <= 1) return *this;
+  if (!whole_) {
+    PdOptions o = opt_;
+    o.rank = 0;
+    o.ranks = 1;
+    whole_ = std::make_unique<const PdBody>(name(), grid_, std::move(o));
+  }
+  return *whole_;
 }
 
 std::pair<std::size_t, std::size_t> PdBody::bond_ends(std::size_t bond) const {
@@ -238,6 +282,10 @@ void PdBody::apply_stiffness(std::span<const double> u, std::span<double> f) con
 
 void PdBody::element_matrix(std::size_t e, Eigen::MatrixXd& ke) const {
   if (opt_.bond_based) return preconditioner_element_matrix(e, ke);
+  if (families_.offset[e + 1] == families_.offset[e]) {  // not built on this process (shared out)
+    ke.setZero(3, 3);
+    return;
+  }
   family_stiffness(model_, e, ke);
 }
 
@@ -299,6 +347,7 @@ std::vector<std::size_t> PdBody::dofs_in(const Region& region, std::array<bool, 
 }
 
 Sample PdBody::sample(const Vec3& x, std::span<const double> u) const {
+  if (opt_.ranks > 1) return whole().sample(x, u);
   Sample s;
   Basis b = basis_at(x);
   for (int c = 0; c < 3; ++c)
@@ -319,6 +368,7 @@ Sample PdBody::sample(const Vec3& x, std::span<const double> u) const {
 }
 
 void PdBody::describe(nlohmann::json& out) const {
+  if (opt_.ranks > 1) return whole().describe(out);
   const std::size_t n = grid_.size();
   std::size_t fmin = static_cast<std::size_t>(-1), fmax = 0;
   double mmin = Region::inf, mmax = 0;
@@ -364,10 +414,12 @@ void PdBody::describe(nlohmann::json& out) const {
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_state_fields(std::span<const double> u) const {
+  if (opt_.ranks > 1) return whole().particle_state_fields(u);
   return {{"dilatation", dilatations(model_, u)}};
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields() const {
+  if (opt_.ranks > 1) return whole().particle_fields();
   std::vector<double> fam(grid_.size()), piece(grid_.size());
   for (std::size_t i = 0; i < grid_.size(); ++i) {
     fam[i] = double(families_.offset[i + 1] - families_.offset[i]);
@@ -381,6 +433,11 @@ std::vector<std::pair<std::string, std::vector<double>>> PdBody::particle_fields
 }
 
 void PdBody::check_support(const std::vector<bool>& held) const {
+  // Shared out, rank 0 checks the whole body (the pieces need every family).
+  if (opt_.ranks > 1) {
+    if (opt_.rank == 0) whole().check_support(held);
+    return;
+  }
   // Per bond-connected piece: the held dofs must see all six rigid motions (3 translations and 3
   // rotations about the piece's centroid); a rank-deficient 6×6 normal matrix means a free motion.
   std::vector<Vec3> centroid(components_, Vec3::Zero());

@@ -1,6 +1,7 @@
 #pragma once
 /// The peridynamic body (types `osb_pd` and `bond_pd`): a particle grid, its families after
 /// pre-cracks, and the linearized stiffness of docs/pd.md, seen through Body and ParticleSet.
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -10,6 +11,7 @@
 #include "core/breakable_bonds.hpp"
 #include "core/error.hpp"
 #include "core/particle_set.hpp"
+#include "core/process_ranks.hpp"
 #include "core/stiffness_apply.hpp"
 #include "geometry/particle_grid.hpp"
 #include "plugins/osb_pd/pd_kernels.hpp"
@@ -35,6 +37,9 @@ struct PdOptions {
   std::optional<double> critical_stretch;
   std::optional<double> fracture_energy;  ///< G_c (energy/length²) the critical stretch came from, if any
   std::vector<Region> no_fail;            ///< bonds with an end in one of these boxes never break
+  /// This process (rank) of a launch of `ranks` processes: with ranks > 1 the particles are shared
+  /// out in contiguous index ranges (the grids' layers: slabs), see PdBody.
+  int rank = 0, ranks = 1;
 };
 
 /// An input problem found while building a PD body; `key` names the scene parameter to blame.
@@ -51,7 +56,16 @@ class PdInputError : public InputError {
 /// A PD body. Node p = particle p; element e = particle e's family ({e} ∪ family(e)) for OSB, the
 /// bond pair e for bond-based PD. basis_at and sample use the particle whose cell (the cube of edge
 /// Δx around it) contains the point: PD has no interpolation between particles.
-class PdBody : public Body, public ParticleSet, public BreakableBonds, public StiffnessApply {
+///
+/// Shared out over the processes of a launch (PdOptions::ranks > 1), a process owns the particles
+/// of its contiguous index range and builds the families only of the particles within 2R of them
+/// (R = δ, or δ + Δx/2 with partial volumes; a box around its range grown by 2R): what its rows of
+/// K and P need (the dilatations of its particles' neighbours, and their correction factors). The
+/// others' families are empty, so its apply and assembly are correct on its own rows only
+/// (DistributedRows). Results and files need the whole body: describe, particle_fields,
+/// particle_state_fields, sample and check_support answer from a whole copy built on first use
+/// (rank 0 only calls them).
+class PdBody : public Body, public ParticleSet, public BreakableBonds, public StiffnessApply, public DistributedRows {
  public:
   /// Builds families, removes cut bonds, computes weighted volumes and corrections, and checks the
   /// result (no particle without bonds, bond directions spanning 3D). Throws PdInputError.
@@ -115,6 +129,11 @@ class PdBody : public Body, public ParticleSet, public BreakableBonds, public St
   void apply_stiffness(std::span<const double> u, std::span<double> f) const override;
   double stiffness_apply_bytes() const override { return apply_ready_ ? apply_.bytes() : 0.0; }
 
+  /// The process whose index range holds particle p (0 unless shared out).
+  int node_owner(std::size_t p) const override;
+  /// Whether this process builds p's family and reads its displacement.
+  bool node_needed(std::size_t p) const override { return needed_.empty() || needed_[p]; }
+
   /// The kernels' view of this body (families, ω, m, correction factors).
   const Model& model() const { return model_; }
   /// Families after pre-cracks.
@@ -146,7 +165,13 @@ class PdBody : public Body, public ParticleSet, public BreakableBonds, public St
   std::vector<std::uint8_t> may_fail_, near_protected_, tied_, broken_;
   std::vector<double> bond_volume0_;
   std::size_t broken_count_ = 0, protected_count_ = 0;
+  std::vector<std::uint8_t> needed_;             // shared out: the particles with families here
+  mutable std::unique_ptr<const PdBody> whole_;  // shared out: the whole body, for results
   long long key(long i, long j, long k) const;
+  /// The particles this process builds families for (shared out: its range and the 2R around it).
+  void share_out();
+  /// The whole body (this one when not shared out).
+  const PdBody& whole() const;
 };
 
 }  // namespace peribeam::pd

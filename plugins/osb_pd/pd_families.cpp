@@ -14,7 +14,8 @@ namespace peribeam::pd {
 
 using detail::partial_volume;
 
-Families find_families(std::span<const Vec3> x, double delta, double spacing, bool partial_volumes) {
+Families find_families(std::span<const Vec3> x, double delta, double spacing, bool partial_volumes,
+                       std::span<const std::uint8_t> wanted) {
   const std::size_t n = x.size();
   Families f;
   f.offset.assign(n + 1, 0);
@@ -48,6 +49,7 @@ Families find_families(std::span<const Vec3> x, double delta, double spacing, bo
   }
   // Visits the candidates of particle i (27 cells around its own).
   auto visit = [&](std::size_t i, auto&& emit) {
+    if (!wanted.empty() && !wanted[i]) return;
     const auto c = cell_of(x[i]);
     for (long dz = -1; dz <= 1; ++dz)
       for (long dy = -1; dy <= 1; ++dy)

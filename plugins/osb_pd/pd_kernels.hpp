@@ -38,8 +38,11 @@ struct Families {
 /// Neighbour search by cell binning (cells of edge R, 27 cells per query, OpenMP over particles).
 /// Without partial volumes the family is every j ≠ i with |x_j − x_i| <= δ (β = 1); with them it is
 /// |ξ| <= δ + Δx/2 and β = 1 for r <= δ − Δx/2, β = (δ + Δx/2 − r)/Δx in between. Distances are
-/// compared with a tolerance of 1e-9·Δx so that lattice points exactly at δ are in.
-Families find_families(std::span<const Vec3> x, double delta, double spacing, bool partial_volumes);
+/// compared with a tolerance of 1e-9·Δx so that lattice points exactly at δ are in. With `wanted`
+/// (one flag per particle) only the wanted particles get families (their neighbours may be any
+/// particle); the others get none.
+Families find_families(std::span<const Vec3> x, double delta, double spacing, bool partial_volumes,
+                       std::span<const std::uint8_t> wanted = {});
 
 /// A pre-crack surface: a planar polygon (vertices in order) or a set of triangles.
 struct Crack {

@@ -28,7 +28,9 @@ void prepare_stiffness_apply(const Model& model, StiffnessApplyData& d) {
   d.reverse.assign(nb, 0);
   d.alpha_v.assign(n, 0.0);
   d.affine_slot.assign(n, -1);
-  d.t.assign(nb, 0.0);
+  // One more slot, never written: the reverse of a bond to a particle without a family (a process's
+  // ghost beyond the particles it computes; pd_body.hpp) reads its zero.
+  d.t.assign(nb + 1, 0.0);
   std::size_t affine = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (is_affine(model, i) && f.offset[i + 1] > f.offset[i]) d.affine_slot[i] = static_cast<std::int64_t>(affine++);
@@ -43,7 +45,8 @@ void prepare_stiffness_apply(const Model& model, StiffnessApplyData& d) {
       d.s[kk] = b.s;
       d.c[kk] = b.c;
       d.r[kk] = b.r;
-      d.reverse[kk] = static_cast<std::uint32_t>(reverse_bond(f, i, kk));
+      const std::size_t j = f.neighbour[kk];
+      d.reverse[kk] = static_cast<std::uint32_t>(f.offset[j + 1] > f.offset[j] ? reverse_bond(f, i, kk) : nb);
     });
     if (d.affine_slot[i] >= 0) {
       const Mat6 hv = model.volume[i] * affine_h(model, i);

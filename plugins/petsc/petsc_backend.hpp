@@ -4,6 +4,7 @@
 /// run first reaches it. petsc_solver.cpp opens libperibeam_petsc.so (LazyModule) on first use;
 /// the module fills the table in petsc_ksp.cpp, the only file that includes PETSc.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct SolveRequest {
   double rtol = 1e-10;      ///< relative residual ‖b − A x‖/‖b‖ to stop at
   long max_iterations = 10000;
   int verbosity = 1;  ///< 2: the -ksp_view facts on stderr
+  /// A solve shared out over the launch's processes (LinearSolver::set_distribution): per unknown
+  /// the rank owning its row, and whether this process's operator reads it. a, op, p and b are then
+  /// correct on this process's rows; x comes back whole on every process. nullptr: one process.
+  const std::vector<int>* owner = nullptr;
+  const std::vector<std::uint8_t>* needed = nullptr;
 };
 
 /// What a solve did.
@@ -49,6 +55,13 @@ struct SolveReport {
   double operator_seconds = 0;  ///< matrix-free: seconds in them
   double matrix_mib = 0;        ///< PETSc's copies of the assembled matrices
   std::string version;          ///< PETSc's version string
+  // Shared out over several processes (SolveRequest::owner):
+  int ranks = 1;                          ///< processes of the solve
+  double residual = 0;                    ///< final ‖b − A x‖₂/‖b‖₂ over all rows
+  double backward_error = 0;              ///< final ‖b − A x‖∞/‖b‖∞
+  std::vector<long> rank_rows;            ///< unknowns owned per rank
+  std::vector<long> rank_ghosts;          ///< unknowns read from other ranks per product, per rank
+  std::vector<double> rank_peak_rss_mib;  ///< each process's peak resident memory after the solve
 };
 
 /// What the module implements. `size` guards against a module of another build.

@@ -2,6 +2,7 @@
 // assembled AIJ matrix or a shell matrix that calls the model's operator, with PETSc's
 // preconditioners on the assembled matrix or on the auxiliary operator P.
 #include <petscksp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -221,8 +222,10 @@ std::string view_text(KSP ksp) {
   std::size_t size = 0;
   FILE* f = open_memstream(&buf, &size);
   if (!f) return {};
+  MPI_Comm comm = PETSC_COMM_SELF;
+  PB_CALL(PetscObjectGetComm(reinterpret_cast<PetscObject>(ksp), &comm));
   PetscViewer v = nullptr;
-  PB_CALL(PetscViewerCreate(PETSC_COMM_SELF, &v));
+  PB_CALL(PetscViewerCreate(comm, &v));
   PB_CALL(PetscViewerSetType(v, PETSCVIEWERASCII));
   PB_CALL(PetscViewerASCIISetFILE(v, f));
   PB_CALL(KSPView(ksp, v));
@@ -241,8 +244,87 @@ std::string all_options() {
   return out;
 }
 
+/// The KSP's solve of o.b into o.x (both set up, the KSP set up), its restarts from the true
+/// residual, and what it used; ‖b‖ = nb. `error`: what the shell operator threw, if anything.
+void iterate(Objects& o, Mat amat, const SolveRequest& rq, double nb, const std::exception_ptr& error, SolveReport& rep) {
+  const auto t1 = Clock::now();
+  const PetscErrorCode code = KSPSolve(o.ksp, o.b, o.x);
+  rep.solve_seconds = seconds_since(t1);
+  if (error) std::rethrow_exception(error);
+  if (code) throw_petsc(code, "KSPSolve");
+  auto record = [&] {
+    PetscInt its = 0;
+    PB_CALL(KSPGetIterationNumber(o.ksp, &its));
+    rep.iterations += its;
+    KSPConvergedReason reason;
+    PB_CALL(KSPGetConvergedReason(o.ksp, &reason));
+    rep.converged = reason > 0;
+    rep.reason = reason_name(reason);
+    const PetscReal* hist = nullptr;
+    PetscInt nh = 0;
+    PB_CALL(KSPGetResidualHistory(o.ksp, &hist, &nh));
+    for (PetscInt k = 0; k < nh; ++k) rep.history.push_back(nb > 0 ? hist[k] / nb : hist[k]);
+  };
+  record();
+  // The KSP stops on its own residual: recursive (CG drifts from b − A x on ill-conditioned
+  // systems) or preconditioned (MINRES). Restart from the true residual while it is above the
+  // tolerance, at most three times. PETSc's test is relative to the (preconditioned) norm of b,
+  // so the KSP's tolerance shrinks by what the true residual missed.
+  PB_CALL(VecDuplicate(o.b, &o.r));
+  Vec r = o.r;
+  double ksp_rtol = rq.rtol;
+  for (int restart = 0; restart < 3 && rep.converged && nb > 0; ++restart) {
+    PB_CALL(MatMult(amat, o.x, r));
+    PB_CALL(VecAYPX(r, -1.0, o.b));
+    PetscReal rn = 0;
+    PB_CALL(VecNorm(r, NORM_2, &rn));
+    if (!(rn / nb > rq.rtol)) break;
+    PB_CALL(KSPSetInitialGuessNonzero(o.ksp, PETSC_TRUE));
+    ksp_rtol *= 0.5 * rq.rtol * nb / rn;
+    PB_CALL(KSPSetTolerances(o.ksp, ksp_rtol, 0.0, PETSC_DEFAULT,
+                             static_cast<PetscInt>(std::max<long>(1, rq.max_iterations - rep.iterations))));
+    const auto t2 = Clock::now();
+    const PetscErrorCode again = KSPSolve(o.ksp, o.b, o.x);
+    rep.solve_seconds += seconds_since(t2);
+    if (error) std::rethrow_exception(error);
+    if (again) throw_petsc(again, "KSPSolve");
+    ++rep.restarts;
+    record();
+  }
+  KSPType kt = nullptr;
+  PB_CALL(KSPGetType(o.ksp, &kt));
+  rep.ksp_type = kt ? kt : "";
+  PC pc = nullptr;
+  PB_CALL(KSPGetPC(o.ksp, &pc));
+  PCType pt = nullptr;
+  PB_CALL(PCGetType(pc, &pt));
+  rep.pc_type = pt ? pt : "";
+  PetscBool is_mg = PETSC_FALSE;
+  PB_CALL(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &is_mg, PCMG, PCGAMG, ""));
+  if (is_mg) {
+    PetscInt levels = 0;
+    PB_CALL(PCMGGetLevels(pc, &levels));
+    rep.pc_levels = levels;
+  }
+  rep.view = view_text(o.ksp);
+  rep.options_used = all_options();
+  rep.unused_options = unused_scene_options(rq.options);
+  char version[256];
+  PB_CALL(PetscGetVersion(version, sizeof version));
+  rep.version = version;
+}
+
+int world_size() {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  return size;
+}
+
+void solve_shared(const SolveRequest& rq, SolveReport& rep);
+
 void solve(const SolveRequest& rq, SolveReport& rep) {
   ensure_initialized();
+  if (rq.owner && world_size() > 1) return solve_shared(rq, rep);
   const auto t0 = Clock::now();
   const PetscInt n = static_cast<PetscInt>(rq.b->size());
   load_options(rq.pc, rq.options);
@@ -295,74 +377,265 @@ void solve(const SolveRequest& rq, SolveReport& rep) {
   PB_CALL(VecCreateSeqWithArray(PETSC_COMM_SELF, 1, n, rq.x->data(), &o.x));
   PB_CALL(KSPSetUp(o.ksp));
   rep.setup_seconds = seconds_since(t0);
-  const auto t1 = Clock::now();
-  const PetscErrorCode code = KSPSolve(o.ksp, o.b, o.x);
-  rep.solve_seconds = seconds_since(t1);
-  if (ctx.error) std::rethrow_exception(ctx.error);
-  if (code) throw_petsc(code, "KSPSolve");
-  const double nb = rq.b->norm();
-  auto record = [&] {
-    PetscInt its = 0;
-    PB_CALL(KSPGetIterationNumber(o.ksp, &its));
-    rep.iterations += its;
-    KSPConvergedReason reason;
-    PB_CALL(KSPGetConvergedReason(o.ksp, &reason));
-    rep.converged = reason > 0;
-    rep.reason = reason_name(reason);
-    const PetscReal* hist = nullptr;
-    PetscInt nh = 0;
-    PB_CALL(KSPGetResidualHistory(o.ksp, &hist, &nh));
-    for (PetscInt k = 0; k < nh; ++k) rep.history.push_back(nb > 0 ? hist[k] / nb : hist[k]);
-  };
-  record();
-  // The KSP stops on its own residual: recursive (CG drifts from b − A x on ill-conditioned
-  // systems) or preconditioned (MINRES). Restart from the true residual while it is above the
-  // tolerance, at most three times. PETSc's test is relative to the (preconditioned) norm of b,
-  // so the KSP's tolerance shrinks by what the true residual missed.
-  PB_CALL(VecDuplicate(o.b, &o.r));
-  Vec r = o.r;
-  double ksp_rtol = rq.rtol;
-  for (int restart = 0; restart < 3 && rep.converged && nb > 0; ++restart) {
-    PB_CALL(MatMult(amat, o.x, r));
-    PB_CALL(VecAYPX(r, -1.0, o.b));
-    PetscReal rn = 0;
-    PB_CALL(VecNorm(r, NORM_2, &rn));
-    if (!(rn / nb > rq.rtol)) break;
-    PB_CALL(KSPSetInitialGuessNonzero(o.ksp, PETSC_TRUE));
-    ksp_rtol *= 0.5 * rq.rtol * nb / rn;
-    PB_CALL(KSPSetTolerances(o.ksp, ksp_rtol, 0.0, PETSC_DEFAULT,
-                             static_cast<PetscInt>(std::max<long>(1, rq.max_iterations - rep.iterations))));
-    const auto t2 = Clock::now();
-    const PetscErrorCode again = KSPSolve(o.ksp, o.b, o.x);
-    rep.solve_seconds += seconds_since(t2);
-    if (ctx.error) std::rethrow_exception(ctx.error);
-    if (again) throw_petsc(again, "KSPSolve");
-    ++rep.restarts;
-    record();
-  }
-  KSPType kt = nullptr;
-  PB_CALL(KSPGetType(o.ksp, &kt));
-  rep.ksp_type = kt ? kt : "";
-  PC pc = nullptr;
-  PB_CALL(KSPGetPC(o.ksp, &pc));
-  PCType pt = nullptr;
-  PB_CALL(PCGetType(pc, &pt));
-  rep.pc_type = pt ? pt : "";
-  PetscBool is_mg = PETSC_FALSE;
-  PB_CALL(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &is_mg, PCMG, PCGAMG, ""));
-  if (is_mg) {
-    PetscInt levels = 0;
-    PB_CALL(PCMGGetLevels(pc, &levels));
-    rep.pc_levels = levels;
-  }
-  rep.view = view_text(o.ksp);
+  iterate(o, amat, rq, rq.b->norm(), ctx.error, rep);
   rep.operator_applies = ctx.applies;
   rep.operator_seconds = ctx.seconds;
-  rep.options_used = all_options();
-  rep.unused_options = unused_scene_options(rq.options);
-  char version[256];
-  PB_CALL(PetscGetVersion(version, sizeof version));
-  rep.version = version;
+}
+
+// ---- Shared out over the processes of a launch -------------------------------------------------
+// Every process holds the system's vectors at full length but computes only its rows: the operator
+// (and the assembled a or p) is correct on the rows of the unknowns it owns. PETSc numbers the
+// unknowns rank by rank (each rank's in ascending order), so the ownership need not be contiguous.
+
+/// This process's unknowns and the PETSc numbering of them all.
+struct Layout {
+  int rank = 0, size = 1;
+  PetscInt global = 0;           ///< unknowns in all
+  std::vector<PetscInt> mine;    ///< the unknowns this rank owns, ascending
+  std::vector<PetscInt> ghosts;  ///< unknowns this rank reads and another owns, ascending
+  std::vector<PetscInt> petsc;   ///< per unknown: its PETSc index
+  std::vector<long> rows;        ///< unknowns per rank
+};
+
+Layout make_layout(const std::vector<int>& owner, const std::vector<std::uint8_t>& needed) {
+  Layout l;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &l.rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &l.size);
+  const std::size_t n = owner.size();
+  l.global = static_cast<PetscInt>(n);
+  l.rows.assign(static_cast<std::size_t>(l.size), 0);
+  for (int o : owner) {
+    if (o < 0 || o >= l.size) throw NumericalError("petsc: an unknown is owned by rank " + std::to_string(o));
+    ++l.rows[static_cast<std::size_t>(o)];
+  }
+  std::vector<PetscInt> next(static_cast<std::size_t>(l.size), 0);
+  for (std::size_t r = 1; r < next.size(); ++r) next[r] = next[r - 1] + static_cast<PetscInt>(l.rows[r - 1]);
+  l.petsc.resize(n);
+  for (std::size_t e = 0; e < n; ++e) {
+    l.petsc[e] = next[static_cast<std::size_t>(owner[e])]++;
+    if (owner[e] == l.rank) l.mine.push_back(static_cast<PetscInt>(e));
+    else if (needed[e]) l.ghosts.push_back(static_cast<PetscInt>(e));
+  }
+  return l;
+}
+
+/// The shell matrix's context when shared out: the ghost scatter and full-length scratch.
+struct SharedShell {
+  const LinearOperator* op = nullptr;
+  const Layout* layout = nullptr;
+  VecScatter scatter = nullptr;  ///< x's ghost entries into `ghost`
+  Vec ghost = nullptr;           ///< sequential, one entry per ghost
+  std::vector<double> x, y;      ///< full length; x is zero where this rank reads nothing
+  std::exception_ptr error;
+  long applies = 0;
+  double seconds = 0;
+  ~SharedShell() {
+    if (scatter) VecScatterDestroy(&scatter);
+    if (ghost) VecDestroy(&ghost);
+  }
+};
+
+PetscErrorCode shared_mult(Mat a, Vec x, Vec y) {
+  void* raw = nullptr;
+  PetscCall(MatShellGetContext(a, &raw));
+  auto* ctx = static_cast<SharedShell*>(raw);
+  const Layout& l = *ctx->layout;
+  PetscCall(VecScatterBegin(ctx->scatter, x, ctx->ghost, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(ctx->scatter, x, ctx->ghost, INSERT_VALUES, SCATTER_FORWARD));
+  const PetscScalar *xa = nullptr, *ga = nullptr;
+  PetscCall(VecGetArrayRead(x, &xa));
+  PetscCall(VecGetArrayRead(ctx->ghost, &ga));
+  for (std::size_t k = 0; k < l.mine.size(); ++k) ctx->x[static_cast<std::size_t>(l.mine[k])] = xa[k];
+  for (std::size_t k = 0; k < l.ghosts.size(); ++k) ctx->x[static_cast<std::size_t>(l.ghosts[k])] = ga[k];
+  PetscCall(VecRestoreArrayRead(ctx->ghost, &ga));
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  const auto t0 = Clock::now();
+  try {
+    ctx->op->apply(ctx->x, ctx->y);
+  } catch (...) {
+    if (!ctx->error) ctx->error = std::current_exception();
+  }
+  ctx->seconds += seconds_since(t0);
+  ++ctx->applies;
+  PetscScalar* ya = nullptr;
+  PetscCall(VecGetArray(y, &ya));
+  for (std::size_t k = 0; k < l.mine.size(); ++k) ya[k] = ctx->y[static_cast<std::size_t>(l.mine[k])];
+  PetscCall(VecRestoreArray(y, &ya));
+  // A failure on one rank must stop them all, not leave the others waiting in the next exchange.
+  int failed = ctx->error ? 1 : 0, any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+  return any ? PETSC_ERR_LIB : 0;
+}
+
+/// This rank's rows of a symmetric matrix given as its upper triangle (correct on those rows), as
+/// an MPIAIJ matrix in the PETSc numbering.
+Mat shared_aij(const SparseMatrix& up, const Layout& l, const std::vector<int>& owner, int block_size, double& mib) {
+  const std::size_t m = l.mine.size();
+  const PetscInt first = m ? l.petsc[static_cast<std::size_t>(l.mine[0])] : 0;
+  std::vector<PetscInt> ia(m + 1, 0);
+  auto local_row = [&](Eigen::Index e) { return static_cast<std::size_t>(l.petsc[static_cast<std::size_t>(e)] - first); };
+  // Entry (i, c), i <= c, is row c's (column i) and, off the diagonal, row i's (column c).
+  for (Eigen::Index c = 0; c < up.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(up, c); it; ++it) {
+      if (owner[static_cast<std::size_t>(c)] == l.rank) ++ia[local_row(c) + 1];
+      if (it.row() != c && owner[static_cast<std::size_t>(it.row())] == l.rank) ++ia[local_row(it.row()) + 1];
+    }
+  for (std::size_t r = 0; r < m; ++r) ia[r + 1] += ia[r];
+  std::vector<std::pair<PetscInt, PetscScalar>> entries(static_cast<std::size_t>(ia[m]));
+  std::vector<PetscInt> fill(ia.begin(), ia.end() - 1);
+  for (Eigen::Index c = 0; c < up.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(up, c); it; ++it) {
+      const auto i = it.row();
+      if (owner[static_cast<std::size_t>(c)] == l.rank)
+        entries[static_cast<std::size_t>(fill[local_row(c)]++)] = {l.petsc[static_cast<std::size_t>(i)], it.value()};
+      if (i != c && owner[static_cast<std::size_t>(i)] == l.rank)
+        entries[static_cast<std::size_t>(fill[local_row(i)]++)] = {l.petsc[static_cast<std::size_t>(c)], it.value()};
+    }
+  std::vector<PetscInt> ja(entries.size());
+  std::vector<PetscScalar> va(entries.size());
+  for (std::size_t r = 0; r < m; ++r) {
+    std::sort(entries.begin() + ia[r], entries.begin() + ia[r + 1]);
+    for (auto k = static_cast<std::size_t>(ia[r]); k < static_cast<std::size_t>(ia[r + 1]); ++k)
+      ja[k] = entries[k].first, va[k] = entries[k].second;
+  }
+  entries = {};
+  Mat a = nullptr;
+  PB_CALL(MatCreate(PETSC_COMM_WORLD, &a));
+  PB_CALL(MatSetSizes(a, static_cast<PetscInt>(m), static_cast<PetscInt>(m), l.global, l.global));
+  PB_CALL(MatSetType(a, MATMPIAIJ));
+  if (block_size > 1) PB_CALL(MatSetBlockSize(a, block_size));
+  PB_CALL(MatMPIAIJSetPreallocationCSR(a, ia.data(), ja.data(), va.data()));
+  PB_CALL(MatSetOption(a, MAT_SYMMETRIC, PETSC_TRUE));
+  PB_CALL(MatSetOption(a, MAT_SPD, PETSC_TRUE));
+  mib += 12.0 * static_cast<double>(va.size()) / (1024.0 * 1024.0);
+  return a;
+}
+
+/// A distributed vector with this rank's entries of a full-length one.
+Vec shared_vec(const Layout& l, const double* full, int block_size = 1) {
+  Vec v = nullptr;
+  PB_CALL(VecCreate(PETSC_COMM_WORLD, &v));
+  PB_CALL(VecSetSizes(v, static_cast<PetscInt>(l.mine.size()), l.global));
+  if (block_size > 1) PB_CALL(VecSetBlockSize(v, block_size));
+  PB_CALL(VecSetType(v, VECMPI));
+  PetscScalar* a = nullptr;
+  PB_CALL(VecGetArray(v, &a));
+  for (std::size_t k = 0; k < l.mine.size(); ++k) a[k] = full ? full[l.mine[k]] : 0.0;
+  PB_CALL(VecRestoreArray(v, &a));
+  return v;
+}
+
+/// Every rank's value of x, in rank order.
+template <class T>
+std::vector<T> gather_all(T x, MPI_Datatype type, int size) {
+  std::vector<T> all(static_cast<std::size_t>(size));
+  MPI_Allgather(&x, 1, type, all.data(), 1, type, PETSC_COMM_WORLD);
+  return all;
+}
+
+void solve_shared(const SolveRequest& rq, SolveReport& rep) {
+  const auto t0 = Clock::now();
+  const std::size_t n = static_cast<std::size_t>(rq.b->size());
+  if (rq.owner->size() != n || !rq.needed || rq.needed->size() != n)
+    throw NumericalError("petsc: the distribution does not match the system's unknowns");
+  load_options(rq.pc, rq.options);
+  const Layout l = make_layout(*rq.owner, *rq.needed);
+  rep.ranks = l.size;
+  rep.rank_rows = l.rows;
+  rep.rank_ghosts = gather_all<long>(static_cast<long>(l.ghosts.size()), MPI_LONG, l.size);
+  // Rigid-body modes need every rank's unknowns in whole nodes; the layout gives them whole when
+  // they come in whole nodes at all (owners are per node).
+  const bool triples = rq.coordinates && rq.coordinates->size() == n && n % 3 == 0 && l.mine.size() % 3 == 0;
+  int all_triples = triples ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &all_triples, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
+  rep.block_size = all_triples ? 3 : 1;
+  Objects o;
+  SharedShell ctx;
+  Mat a = nullptr, p = nullptr;
+  struct MatGuard {
+    Mat& m;
+    ~MatGuard() {
+      if (m) MatDestroy(&m);
+    }
+  } guard_a{a}, guard_p{p};
+  Mat amat = nullptr, pmat = nullptr;
+  if (rq.op) {
+    ctx.op = rq.op;
+    ctx.layout = &l;
+    ctx.x.assign(n, 0.0);
+    ctx.y.assign(n, 0.0);
+    PB_CALL(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(l.ghosts.size()), &ctx.ghost));
+    std::vector<PetscInt> from(l.ghosts.size());
+    for (std::size_t k = 0; k < from.size(); ++k) from[k] = l.petsc[static_cast<std::size_t>(l.ghosts[k])];
+    IS is_from = nullptr;
+    PB_CALL(ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(from.size()), from.data(), PETSC_COPY_VALUES, &is_from));
+    Vec layout_vec = shared_vec(l, nullptr);
+    const PetscErrorCode sc = VecScatterCreate(layout_vec, is_from, ctx.ghost, nullptr, &ctx.scatter);
+    ISDestroy(&is_from);
+    VecDestroy(&layout_vec);
+    if (sc) throw_petsc(sc, "VecScatterCreate");
+    const auto m = static_cast<PetscInt>(l.mine.size());
+    PB_CALL(MatCreateShell(PETSC_COMM_WORLD, m, m, l.global, l.global, &ctx, &o.shell));
+    PB_CALL(MatShellSetOperation(o.shell, MATOP_MULT, reinterpret_cast<void (*)(void)>(shared_mult)));
+    PB_CALL(MatSetOption(o.shell, MAT_SYMMETRIC, PETSC_TRUE));
+    amat = o.shell;
+  } else {
+    a = shared_aij(*rq.a, l, *rq.owner, rep.block_size, rep.matrix_mib);
+    amat = a;
+  }
+  if (rq.p && rq.p->rows() > 0) {
+    p = shared_aij(*rq.p, l, *rq.owner, rep.block_size, rep.matrix_mib);
+    *rq.p = SparseMatrix();
+    pmat = p;
+  } else if (rq.op && rq.pc != "none") {
+    throw NumericalError("petsc: a matrix-free operator needs the assembled bond operator P for preconditioner '" + rq.pc +
+                         "'");
+  } else {
+    pmat = amat;
+  }
+  if (all_triples && pmat != o.shell) {
+    o.coords = shared_vec(l, rq.coordinates->data(), 3);
+    PB_CALL(MatNullSpaceCreateRigidBody(o.coords, &o.nullspace));
+    PB_CALL(MatSetNearNullSpace(pmat, o.nullspace));
+    rep.rigid_body_modes = true;
+  }
+  PB_CALL(KSPCreate(PETSC_COMM_WORLD, &o.ksp));
+  PB_CALL(KSPSetOperators(o.ksp, amat, pmat));
+  configure(o.ksp, rq.ksp, rq.pc, rq.rtol, rq.max_iterations);
+  o.b = shared_vec(l, rq.b->data());
+  o.x = shared_vec(l, nullptr);
+  PB_CALL(KSPSetUp(o.ksp));
+  rep.setup_seconds = seconds_since(t0);
+  PetscReal nb = 0, nbi = 0;
+  PB_CALL(VecNorm(o.b, NORM_2, &nb));
+  PB_CALL(VecNorm(o.b, NORM_INFINITY, &nbi));
+  iterate(o, amat, rq, nb, ctx.error, rep);
+  rep.operator_applies = ctx.applies;
+  rep.operator_seconds = ctx.seconds;
+  // The true residual over all rows (each rank's operator is right on its own only).
+  PB_CALL(MatMult(amat, o.x, o.r));
+  PB_CALL(VecAYPX(o.r, -1.0, o.b));
+  PetscReal rn = 0, rni = 0;
+  PB_CALL(VecNorm(o.r, NORM_2, &rn));
+  PB_CALL(VecNorm(o.r, NORM_INFINITY, &rni));
+  rep.residual = nb > 0 ? rn / nb : rn;
+  rep.backward_error = nbi > 0 ? rni / nbi : rni;
+  // The solution, whole on every rank, back in the unknowns' order.
+  VecScatter to_all = nullptr;
+  Vec all = nullptr;
+  PB_CALL(VecScatterCreateToAll(o.x, &to_all, &all));
+  PB_CALL(VecScatterBegin(to_all, o.x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PB_CALL(VecScatterEnd(to_all, o.x, all, INSERT_VALUES, SCATTER_FORWARD));
+  const PetscScalar* xa = nullptr;
+  PB_CALL(VecGetArrayRead(all, &xa));
+  rq.x->resize(static_cast<Eigen::Index>(n));
+  for (std::size_t e = 0; e < n; ++e) (*rq.x)[static_cast<Eigen::Index>(e)] = xa[l.petsc[e]];
+  PB_CALL(VecRestoreArrayRead(all, &xa));
+  VecScatterDestroy(&to_all);
+  VecDestroy(&all);
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  rep.rank_peak_rss_mib = gather_all<double>(static_cast<double>(ru.ru_maxrss) / 1024.0, MPI_DOUBLE, l.size);
 }
 
 /// PETSc's printing while the options are checked on a toy system (-ksp_monitor, -ksp_view, ...).

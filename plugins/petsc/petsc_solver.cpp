@@ -49,6 +49,11 @@ void PetscSolver::fit_to(std::span<const BodySize>, std::size_t) {
   if (!problem.empty()) throw InputError(options_at_, "solver petsc: " + problem);
 }
 
+void PetscSolver::set_distribution(std::vector<int> owner, std::vector<std::uint8_t> needed) {
+  owner_ = std::move(owner);
+  needed_ = std::move(needed);
+}
+
 void PetscSolver::set_auxiliary(SparseMatrix&& p) {
   auxiliary_ = SparseMatrix();
   auxiliary_.swap(p);
@@ -88,10 +93,17 @@ SolveStats PetscSolver::run(const SparseMatrix* a, const LinearOperator* op, con
   rq.rtol = tolerance();
   rq.max_iterations = opt_.max_iterations;
   rq.verbosity = verbosity_;
+  const bool shared = !owner_.empty();
+  if (shared) {
+    rq.owner = &owner_;
+    rq.needed = &needed_;
+  }
   SolveReport rep;
   backend().solve(rq, rep);
   auxiliary_ = SparseMatrix();
   coordinates_.clear();
+  owner_.clear();
+  needed_.clear();
   if (!rep.unused_options.empty())
     throw InputError(options_at_, "solver petsc: PETSc did not use the option(s) " + rep.unused_options +
                                       " (misspelt, or not for this KSP/PC)");
@@ -133,10 +145,24 @@ SolveStats PetscSolver::run(const SparseMatrix* a, const LinearOperator* op, con
                       {"operator_seconds", rep.operator_seconds},
                       {"operator_bytes_per_node", op ? op->bytes() / nodes : 0.0},
                       {"peak_rss_bytes_per_node", peak_rss_mib() * 1024.0 * 1024.0 / nodes},
-                      {"residual_history", rep.history}};
+                      {"residual_history", rep.history},
+                      {"ranks", rep.ranks}};
+  if (rep.ranks > 1) {
+    d["rank_unknowns"] = rep.rank_rows;
+    d["rank_ghost_unknowns"] = rep.rank_ghosts;
+    d["rank_peak_rss_mib"] = rep.rank_peak_rss_mib;
+  }
   if (verbosity_ >= 2) d["view"] = rep.view;
   st.details_json = d.dump();
-  if (op) {
+  if (rep.ranks > 1) {
+    // Shared out, this process's operator is right on its own rows only: PETSc measured the
+    // residual over all of them.
+    st.residual = rep.residual;
+    st.backward_error = rep.backward_error;
+    if (!(st.residual <= accepted_error()))
+      throw NumericalError("petsc: relative residual " + sci(st.residual) + " exceeds the accepted " +
+                           sci(accepted_error()) + " (over " + std::to_string(rep.ranks) + " processes)");
+  } else if (op) {
     check_operator_accuracy(*this, *op, x, b, st);
   } else {
     st.residual = relative_residual(*a, Storage::upper, x, b);

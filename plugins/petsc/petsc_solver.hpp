@@ -2,7 +2,9 @@
 /// The `petsc` solver: Krylov methods and preconditioners of PETSc behind LinearSolver, on the
 /// assembled stiffness or on the matrix-free system operator (core/system_operator.hpp) with the
 /// preconditioner built from the assembled bond part P. No PETSc header here (petsc_ksp.cpp).
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/linear_solver.hpp"
@@ -52,6 +54,8 @@ class PetscSolver : public LinearSolver {
   bool wants_auxiliary() const override { return uses_bond_; }
   void set_auxiliary(SparseMatrix&& p) override;
   void set_coordinates(std::vector<double> xyz) override { coordinates_ = std::move(xyz); }
+  /// Shares the next solve out over the launch's processes (PETSc's MPI matrices and vectors).
+  void set_distribution(std::vector<int> owner, std::vector<std::uint8_t> needed) override;
   /// The relative residual, with 10× slack as cg (a Krylov method's recursive residual drifts).
   double accepted_error() const override { return 10 * tolerance(); }
   const char* tolerance_kind() const override { return "relative_residual"; }
@@ -68,6 +72,8 @@ class PetscSolver : public LinearSolver {
   bool uses_bond_;
   SparseMatrix auxiliary_;
   std::vector<double> coordinates_;
+  std::vector<int> owner_;            // set_distribution: per unknown, the rank owning its row
+  std::vector<std::uint8_t> needed_;  // ... and whether this process reads it
   SolveStats run(const SparseMatrix* a, const LinearOperator* op, const Eigen::VectorXd& b, Eigen::VectorXd& x);
 };
 

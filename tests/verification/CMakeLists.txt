@@ -14,3 +14,6 @@ peribeam_test(verification_quasi_static_fracture verification quasi_static_fract
 target_link_libraries(verification_quasi_static_fracture PRIVATE peribeam_osb_pd)
 peribeam_test(verification_petsc verification petsc/test_petsc_vs_cholmod.cpp)
 add_dependencies(verification_petsc peribeam_petsc_ksp)
+# Runs `mpirun -n K peribeam run` (Open MPI's mpirun, K = 1 … 3).
+peribeam_test(verification_petsc_mpi verification petsc/test_petsc_mpi.cpp)
+add_dependencies(verification_petsc_mpi peribeam peribeam_petsc_ksp)

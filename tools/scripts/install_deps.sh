@@ -9,7 +9,7 @@ packages=(
   libgmsh-dev gmsh libcgal-dev libgmp-dev libmpfr-dev
   libvtk9-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpetsc-real-dev
+  libpetsc-real-dev openmpi-bin
   xvfb xauth libgl1-mesa-dri
   clang-format python3 python3-yaml
 )

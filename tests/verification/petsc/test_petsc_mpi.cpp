@@ -1,0 +1,167 @@
+// Requirement (verification, real MPI): `mpirun -n K peribeam run` with the petsc solver gives
+// CHOLMOD's displacements (to the solver tolerance) on 1, 2 and 3 processes, for a PD block and a
+// pre-cracked PD block, matrix-free (GAMG on the bond part P, rows shared out by particle ranges)
+// and assembled (GAMG on K as MPI matrices); rank 0 alone writes results.json, which reports the
+// ranks and every rank's unknowns. Scenes a run over several processes does not support (another
+// solver, couplings) stop with one message and exit code 2. The displacements compared are those
+// of a probe at every particle (results.json); the reference is an in-process CHOLMOD run.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/test_support.hpp"
+
+using namespace peribeam;
+
+namespace {
+
+// 4 × 14 × 4 particles (Δx = 1, δ = 2Δx), clamped over two layers, bent and stretched at the far end.
+const char* kBlock = R"(
+materials:
+  al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
+bodies:
+  block: {type: osb_pd, material: al, spacing: 1, horizon_factor: 2,
+          region: {type: box, min: [0, -2, 0], max: [4, 12, 4]}CRACK}
+constraints:
+  - {type: clamp, body: block, at: {y: [-2, 0]}}
+loads:
+  - {type: distributed_force, body: block, at: {y: [11, 12]}, total_force: [0, 10, -10]}
+solver: {type: cholmod}
+)";
+
+// A pre-crack halfway through the depth at mid-length (between particle layers).
+const char* kCrack = ",\n          cracks: [{type: plane_patch, vertices: [-1, 5, -1, 5, 5, -1, 5, 5, 2, -1, 5, 2]}]";
+
+std::string scene(bool cracked) {
+  std::string s = kBlock;
+  s.replace(s.find("CRACK"), 5, cracked ? kCrack : "");
+  // A probe at every particle centre: results.json then holds every displacement.
+  s += "probes:\n";
+  for (int j = -2; j < 12; ++j)
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k)
+        s += "  p" + std::to_string(i) + "_" + std::to_string(j + 2) + "_" + std::to_string(k) + ": {at: [" +
+             std::to_string(i + 0.5) + ", " + std::to_string(j + 0.5) + ", " + std::to_string(k + 0.5) + "], body: block}\n";
+  return s;
+}
+
+/// `mpirun` for K processes, its session files in `dir` (removed with it); as root only with the
+/// flag Open MPI asks for then.
+std::string mpirun(int k, const std::filesystem::path& dir) {
+  return "mpirun --oversubscribe " + std::string(geteuid() == 0 ? "--allow-run-as-root " : "") + "--mca orte_tmpdir_base '" +
+         dir.string() + "' -x OMP_NUM_THREADS=1 -n " + std::to_string(k) + " ";
+}
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+void expect_matches_cholmod(bool cracked, const std::string& solver, const std::vector<int>& ranks) {
+  const std::string text = scene(cracked);
+  const Kernel kernel = test::make_kernel();
+  const RunResult ref = test::run_scene_text(kernel, text);
+  double scale = 0;
+  for (const auto& [name, p] : ref.results.probes)
+    for (double v : p.displacement) scale = std::max(scale, std::abs(v));
+  ASSERT_GT(scale, 0.0);
+  ASSERT_EQ(ref.results.probes.size(), 4u * 14u * 4u);
+  const double tol = 1e-12;
+  for (int k : ranks) {
+    const auto dir = test::temp_dir("mpi");
+    const auto file = test::write_text(dir / "scene.yaml", text);
+    const std::string set = "--set 'solver=" + solver + "'";
+    const auto r =
+        test::run_peribeam("run '" + file.string() + "' -o '" + (dir / "out").string() + "' -q " + set, mpirun(k, dir));
+    ASSERT_EQ(r.exit_code, 0) << k << " ranks:\n" << r.out << r.err;
+    const nlohmann::json res = read_json(dir / "out" / "results.json");
+    const nlohmann::json& s = res["solver"];
+    EXPECT_EQ(s["name"], "petsc");
+    EXPECT_EQ(s["details"]["ranks"].get<int>(), k);
+    EXPECT_LE(s["residual"].get<double>(), 10 * tol) << k << " ranks";
+    if (k > 1) {
+      // Every rank owns a share of the unknowns, and they add up to all of them.
+      const auto rows = s["details"]["rank_unknowns"].get<std::vector<long>>();
+      ASSERT_EQ(rows.size(), std::size_t(k));
+      long sum = 0;
+      for (long n : rows) {
+        EXPECT_GT(n, 0);
+        sum += n;
+      }
+      EXPECT_EQ(sum, res["dofs"]["free"].get<long>());
+    }
+    double err = 0;
+    std::size_t compared = 0;
+    for (const auto& [name, p] : ref.results.probes) {
+      const auto got = res["probes"][name]["displacement"].get<std::vector<double>>();
+      ASSERT_EQ(got.size(), 3u) << name;
+      for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(got[a] - p.displacement[a]));
+      ++compared;
+    }
+    EXPECT_EQ(compared, res["probes"].size());
+    std::printf("[ %s, %s, %d ranks ] %ld iterations, residual %.2e, max |u − u_cholmod|/max |u| %.2e\n",
+                cracked ? "cracked block" : "block", solver.c_str(), k, s["iterations"].get<long>(),
+                s["residual"].get<double>(), err / scale);
+    EXPECT_LE(err / scale, 1000 * tol) << k << " ranks";
+    // Rank 0 alone wrote: the folder holds the run's files only.
+    std::size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "out")) files += e.is_regular_file();
+    EXPECT_EQ(files, res["files"].size() + 1);  // + results.json
+    std::filesystem::remove_all(dir);
+  }
+}
+
+}  // namespace
+
+TEST(PetscMpi, PdBlockMatrixFreeMatchesCholmodOn1To3Ranks) {
+  expect_matches_cholmod(false, "{type: petsc, matrix_free: true, tolerance: 1e-12}", {1, 2, 3});
+}
+
+TEST(PetscMpi, CrackedPdBlockMatrixFreeMatchesCholmodOn1To3Ranks) {
+  expect_matches_cholmod(true, "{type: petsc, matrix_free: true, tolerance: 1e-12}", {1, 2, 3});
+}
+
+TEST(PetscMpi, CrackedPdBlockAssembledMatchesCholmodOn2Ranks) {
+  expect_matches_cholmod(true, "{type: petsc, tolerance: 1e-12}", {2});
+}
+
+TEST(PetscMpi, UnsupportedScenesStopWithOneMessage) {
+  const auto dir = test::temp_dir("mpi_refused");
+  const auto file = test::write_text(dir / "scene.yaml", scene(false));
+  for (const std::string solver : {"{type: cholmod}", "{type: cg, preconditioner: bond_factor}"}) {
+    const auto r =
+        test::run_peribeam("run '" + file.string() + "' -o '" + (dir / "out").string() + "' --set 'solver=" + solver + "'",
+                           mpirun(2, dir));
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    const std::string what = "cannot run over 2 processes";
+    const auto first = r.err.find(what);
+    ASSERT_NE(first, std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(what, first + 1), std::string::npos) << "printed twice:\n" << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  }
+  // A beam tied to the block: couplings are refused too.
+  const std::string coupled = R"(
+materials:
+  al: {type: isotropic, youngs_modulus: 75000, poisson_ratio: 0.2}
+sections:
+  sq: {type: rectangle, width: 4, height: 4}
+bodies:
+  beam: {type: cuf_beam, section: sq, material: al, expansion: {type: taylor, order: 1},
+         axis: {from: 0, to: 20, elements: 4}}
+  block: {type: osb_pd, material: al, spacing: 1, horizon_factor: 2, region: {type: box, min: [-2, 19, -2], max: [2, 25, 2]}}
+couplings:
+  - {type: lagrange_multiplier, bodies: [beam, block]}
+constraints:
+  - {type: clamp, body: beam, at: {y: 0}}
+solver: {type: petsc, matrix_free: true}
+)";
+  const auto cfile = test::write_text(dir / "coupled.yaml", coupled);
+  const auto r = test::run_peribeam("run '" + cfile.string() + "' -o '" + (dir / "out").string() + "'", mpirun(2, dir));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("it couples bodies"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("rank 1:"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
