@@ -468,37 +468,49 @@ PetscErrorCode shared_mult(Mat a, Vec x, Vec y) {
 }
 
 /// This rank's rows of a symmetric matrix given as its upper triangle (correct on those rows), as
-/// an MPIAIJ matrix in the PETSc numbering.
-Mat shared_aij(const SparseMatrix& up, const Layout& l, const std::vector<int>& owner, int block_size, double& mib) {
+/// an MPIAIJ matrix in the PETSc numbering; `up` is emptied once copied.
+Mat shared_aij(SparseMatrix& up, const Layout& l, const std::vector<int>& owner, int block_size, double& mib) {
   const std::size_t m = l.mine.size();
   const PetscInt first = m ? l.petsc[static_cast<std::size_t>(l.mine[0])] : 0;
   std::vector<PetscInt> ia(m + 1, 0);
   auto local_row = [&](Eigen::Index e) { return static_cast<std::size_t>(l.petsc[static_cast<std::size_t>(e)] - first); };
+  auto mine = [&](Eigen::Index e) { return owner[static_cast<std::size_t>(e)] == l.rank; };
   // Entry (i, c), i <= c, is row c's (column i) and, off the diagonal, row i's (column c).
   for (Eigen::Index c = 0; c < up.outerSize(); ++c)
     for (SparseMatrix::InnerIterator it(up, c); it; ++it) {
-      if (owner[static_cast<std::size_t>(c)] == l.rank) ++ia[local_row(c) + 1];
-      if (it.row() != c && owner[static_cast<std::size_t>(it.row())] == l.rank) ++ia[local_row(it.row()) + 1];
+      if (mine(c)) ++ia[local_row(c) + 1];
+      if (it.row() != c && mine(it.row())) ++ia[local_row(it.row()) + 1];
     }
   for (std::size_t r = 0; r < m; ++r) ia[r + 1] += ia[r];
-  std::vector<std::pair<PetscInt, PetscScalar>> entries(static_cast<std::size_t>(ia[m]));
+  std::vector<PetscInt> ja(static_cast<std::size_t>(ia[m]));
+  std::vector<PetscScalar> va(ja.size());
   std::vector<PetscInt> fill(ia.begin(), ia.end() - 1);
+  // Columns in order fill each row in ascending unknowns (as full_csr); sorted below only where
+  // the PETSc numbering does not follow the unknowns' order.
   for (Eigen::Index c = 0; c < up.outerSize(); ++c)
     for (SparseMatrix::InnerIterator it(up, c); it; ++it) {
       const auto i = it.row();
-      if (owner[static_cast<std::size_t>(c)] == l.rank)
-        entries[static_cast<std::size_t>(fill[local_row(c)]++)] = {l.petsc[static_cast<std::size_t>(i)], it.value()};
-      if (i != c && owner[static_cast<std::size_t>(i)] == l.rank)
-        entries[static_cast<std::size_t>(fill[local_row(i)]++)] = {l.petsc[static_cast<std::size_t>(c)], it.value()};
+      if (mine(c)) {
+        const auto k = static_cast<std::size_t>(fill[local_row(c)]++);
+        ja[k] = l.petsc[static_cast<std::size_t>(i)], va[k] = it.value();
+      }
+      if (i != c && mine(i)) {
+        const auto k = static_cast<std::size_t>(fill[local_row(i)]++);
+        ja[k] = l.petsc[static_cast<std::size_t>(c)], va[k] = it.value();
+      }
     }
-  std::vector<PetscInt> ja(entries.size());
-  std::vector<PetscScalar> va(entries.size());
+  up = SparseMatrix();  // free Eigen's copy before PETSc makes its own
+  std::vector<std::pair<PetscInt, PetscScalar>> row;
   for (std::size_t r = 0; r < m; ++r) {
-    std::sort(entries.begin() + ia[r], entries.begin() + ia[r + 1]);
+    const auto b = ja.begin() + ia[r], e = ja.begin() + ia[r + 1];
+    if (std::is_sorted(b, e)) continue;
+    row.clear();
     for (auto k = static_cast<std::size_t>(ia[r]); k < static_cast<std::size_t>(ia[r + 1]); ++k)
-      ja[k] = entries[k].first, va[k] = entries[k].second;
+      row.emplace_back(ja[k], va[k]);
+    std::sort(row.begin(), row.end());
+    for (std::size_t k = 0; k < row.size(); ++k)
+      ja[static_cast<std::size_t>(ia[r]) + k] = row[k].first, va[static_cast<std::size_t>(ia[r]) + k] = row[k].second;
   }
-  entries = {};
   Mat a = nullptr;
   PB_CALL(MatCreate(PETSC_COMM_WORLD, &a));
   PB_CALL(MatSetSizes(a, static_cast<PetscInt>(m), static_cast<PetscInt>(m), l.global, l.global));
@@ -580,12 +592,12 @@ void solve_shared(const SolveRequest& rq, SolveReport& rep) {
     PB_CALL(MatSetOption(o.shell, MAT_SYMMETRIC, PETSC_TRUE));
     amat = o.shell;
   } else {
-    a = shared_aij(*rq.a, l, *rq.owner, rep.block_size, rep.matrix_mib);
+    SparseMatrix copy = *rq.a;  // the caller keeps its K
+    a = shared_aij(copy, l, *rq.owner, rep.block_size, rep.matrix_mib);
     amat = a;
   }
   if (rq.p && rq.p->rows() > 0) {
     p = shared_aij(*rq.p, l, *rq.owner, rep.block_size, rep.matrix_mib);
-    *rq.p = SparseMatrix();
     pmat = p;
   } else if (rq.op && rq.pc != "none") {
     throw NumericalError("petsc: a matrix-free operator needs the assembled bond operator P for preconditioner '" + rq.pc +

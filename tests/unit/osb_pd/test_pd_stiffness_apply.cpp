@@ -105,3 +105,84 @@ TEST(PdStiffnessApply, FollowsBrokenBonds) {
     EXPECT_LE(worst_difference(b, 12), 1e-12) << "bond_based " << bond_based;
   }
 }
+
+namespace {
+
+/// y = A u summed element by element: K (element matrices) or P (preconditioner elements).
+Eigen::VectorXd element_product(const PdBody& b, const Eigen::VectorXd& u, bool preconditioner) {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(u.size());
+  std::vector<std::size_t> nodes;
+  Eigen::MatrixXd ke;
+  const std::size_t count = preconditioner ? b.preconditioner_element_count() : b.element_count();
+  for (std::size_t e = 0; e < count; ++e) {
+    if (preconditioner) {
+      b.preconditioner_element_nodes(e, nodes);
+      b.preconditioner_element_matrix(e, ke);
+    } else {
+      b.element_nodes(e, nodes);
+      b.element_matrix(e, ke);
+    }
+    Eigen::VectorXd ue(Eigen::Index(3 * nodes.size()));
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      ue.segment<3>(3 * Eigen::Index(a)) = u.segment<3>(3 * Eigen::Index(nodes[a]));
+    const Eigen::VectorXd fe = ke * ue;
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      y.segment<3>(3 * Eigen::Index(nodes[a])) += fe.segment<3>(3 * Eigen::Index(a));
+  }
+  return y;
+}
+
+}  // namespace
+
+// Requirement: a body shared out over processes (PdOptions::ranks, what `mpirun` does) gives, on
+// the rows of the particles a rank owns, the whole body's K·u (matrix-free and assembled) and P·u
+// to 1e-12, reading only the displacements it says it needs; every particle has one owner.
+TEST(PdStiffnessApply, SharedOutRowsEqualTheWholeBody) {
+  Eigen::setNbThreads(1);
+  // 6 × 18 × 5 particles; the grid's layers run along y, so the three ranges are slabs of 6 layers.
+  const ParticleGrid g = grid_in_box({1.0, Vec3(0, 0, 0)}, Vec3(0, 0, 0), Vec3(5, 17, 4));
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> d(-1, 1);
+  Eigen::VectorXd u(Eigen::Index(3 * g.size()));
+  for (Eigen::Index i = 0; i < u.size(); ++i) u[i] = d(gen);
+  struct Config {
+    bool bond_based, crack;
+    int correction;
+    bool partial;
+  };
+  for (const Config c : {Config{false, false, 0, false}, Config{false, true, 1, true}, Config{false, true, 2, false},
+                         Config{true, true, 0, true}}) {
+    const PdOptions o = options(c.bond_based, c.crack, c.correction, c.partial);
+    const PdBody whole("block", g, o);
+    const Eigen::VectorXd ku = matrix_free_ku(whole, u), ku_e = element_product(whole, u, false),
+                          pu = element_product(whole, u, true);
+    std::vector<int> owners(g.size(), -1);
+    for (int r = 0; r < 3; ++r) {
+      PdOptions po = o;
+      po.rank = r;
+      po.ranks = 3;
+      const PdBody part("block", g, po);
+      // Only what the rank reads: the displacements elsewhere are zero.
+      Eigen::VectorXd u_seen = Eigen::VectorXd::Zero(u.size());
+      std::size_t seen = 0;
+      for (std::size_t p = 0; p < g.size(); ++p)
+        if (part.node_needed(p)) u_seen.segment<3>(3 * Eigen::Index(p)) = u.segment<3>(3 * Eigen::Index(p)), ++seen;
+      EXPECT_LT(seen, g.size()) << "rank " << r << ": the ghosts should not cover the whole block";
+      const Eigen::VectorXd f = matrix_free_ku(part, u_seen), f_e = element_product(part, u_seen, false),
+                            q = element_product(part, u_seen, true);
+      double worst = 0;
+      for (std::size_t p = 0; p < g.size(); ++p) {
+        if (part.node_owner(p) != r) continue;
+        EXPECT_EQ(owners[p], -1);
+        owners[p] = r;
+        const auto row = 3 * Eigen::Index(p);
+        worst = std::max({worst, (f.segment<3>(row) - ku.segment<3>(row)).norm() / ku.norm(),
+                          (f_e.segment<3>(row) - ku_e.segment<3>(row)).norm() / ku_e.norm(),
+                          (q.segment<3>(row) - pu.segment<3>(row)).norm() / pu.norm()});
+      }
+      EXPECT_LE(worst, 1e-12) << "rank " << r << " bond_based " << c.bond_based << " crack " << c.crack << " correction "
+                              << c.correction << " partial " << c.partial;
+    }
+    for (std::size_t p = 0; p < g.size(); ++p) EXPECT_NE(owners[p], -1) << p;
+  }
+}
