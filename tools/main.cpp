@@ -192,7 +192,8 @@ void share_threads(int ranks) {
 
 std::string launch_problem(const peribeam::Scene& scene, int ranks) {
   std::string why;
-  if (scene.solver.type != "petsc") why = "its solver is '" + scene.solver.type + "'";
+  if (scene.solver.type == "auto") why = "its solver is 'auto', which may choose a solver of one process (name petsc)";
+  else if (scene.solver.type != "petsc") why = "its solver is '" + scene.solver.type + "'";
   else if (!scene.couplings.empty()) why = "it couples bodies (" + std::to_string(scene.couplings.size()) + " couplings)";
   else if (scene.analysis.type != "linear_static") why = "its analysis is '" + scene.analysis.type + "'";
   if (why.empty()) return {};
