@@ -23,13 +23,8 @@
 #include "core/kernel.hpp"
 #include "core/options.hpp"
 #include "core/run.hpp"
+#include "core/single_blas_thread.hpp"  // OpenBLAS's thread control (weak)
 #include "plugins/builtin.hpp"
-
-// OpenBLAS's thread control, when OpenBLAS is the BLAS (weak: absent otherwise). The re-solves run
-// with one thread, as in quasi_static_fracture.
-extern "C" {
-void openblas_set_num_threads(int) __attribute__((weak));
-}
 
 using namespace peribeam;
 
@@ -38,6 +33,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The re-solves run with one BLAS thread, as in quasi_static_fracture.
 void blas_threads(int n) {
   if (openblas_set_num_threads) openblas_set_num_threads(n);
 }

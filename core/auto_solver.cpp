@@ -45,6 +45,9 @@ class AutoSolver : public LinearSolver {
     return chosen().solve_operator(a, b, x);
   }
   void set_coordinates(std::vector<double> xyz) override { chosen().set_coordinates(std::move(xyz)); }
+  void set_distribution(std::vector<int> owner, std::vector<std::uint8_t> needed) override {
+    chosen().set_distribution(std::move(owner), std::move(needed));
+  }
   std::string kind() const override { return chosen().kind(); }
 
  private:

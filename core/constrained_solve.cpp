@@ -42,6 +42,20 @@ void share_out(const DofMap& dofs, const std::vector<std::size_t>& unknown_to_gl
   solver.set_distribution(std::move(owner), std::move(needed));
 }
 
+/// λ from the slave rows of K u + Bᵀ λ = f (the slave appears in its own row of B only), and the
+/// largest violation of the rows by u; `ku` = K u over the free equations.
+void multipliers(const std::vector<ConstraintRow>& rows, const Eigen::VectorXd& f, const Eigen::VectorXd& ku,
+                 const Eigen::VectorXd& u_free, ConstrainedSolution& out) {
+  out.lambda.resize(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    out.lambda[i] = f[r.slave] - ku[r.slave];
+    double viol = u_free[r.slave] - r.g;
+    for (const auto& [mm, w] : r.masters) viol -= w * u_free[mm];
+    out.constraint_violation = std::max(out.constraint_violation, std::abs(viol));
+  }
+}
+
 }  // namespace
 
 ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k, const Eigen::VectorXd& f,
@@ -124,18 +138,7 @@ ConstrainedSolution solve_constrained(const DofMap& dofs, const SparseMatrix& k,
   }
 
   for (std::size_t e = 0; e < n; ++e) out.u[dofs.global_of_equation(static_cast<long>(e))] = u_free[e];
-  if (!rows.empty()) {
-    // λ from the slave rows of K u + Bᵀ λ = f (the slave appears in its own row of B only).
-    out.lambda.resize(rows.size());
-    const Eigen::VectorXd ku = k.selfadjointView<Eigen::Upper>() * u_free;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& r = rows[i];
-      out.lambda[i] = f[r.slave] - ku[r.slave];
-      double viol = u_free[r.slave] - r.g;
-      for (const auto& [mm, w] : r.masters) viol -= w * u_free[mm];
-      out.constraint_violation = std::max(out.constraint_violation, std::abs(viol));
-    }
-  }
+  if (!rows.empty()) multipliers(rows, f, k.selfadjointView<Eigen::Upper>() * u_free, u_free, out);
   return out;
 }
 
@@ -206,17 +209,7 @@ ConstrainedSolution solve_constrained_matrix_free(const DofMap& dofs, const Eige
     u_free = elim.expand(ur);
   }
   for (std::size_t e = 0; e < n; ++e) out.u[static_cast<Eigen::Index>(map[e])] = u_free[static_cast<Eigen::Index>(e)];
-  if (!rows.empty()) {
-    out.lambda.resize(rows.size());
-    const Eigen::VectorXd ku = op.apply_free(u_free);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto& r = rows[i];
-      out.lambda[i] = f[r.slave] - ku[r.slave];
-      double viol = u_free[r.slave] - r.g;
-      for (const auto& [mm, w] : r.masters) viol -= w * u_free[mm];
-      out.constraint_violation = std::max(out.constraint_violation, std::abs(viol));
-    }
-  }
+  if (!rows.empty()) multipliers(rows, f, op.apply_free(u_free), u_free, out);
   return out;
 }
 
